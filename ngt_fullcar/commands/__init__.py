@@ -1,0 +1,1 @@
+"""Subcommands of ``ngt-fullcar``: one module each, with ``register(subparsers)``."""
