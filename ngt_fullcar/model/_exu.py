@@ -1,0 +1,157 @@
+"""Small Exudyn building blocks shared by the full-car and quarter-car builders.
+
+Exudyn's CamelCase API stays inside ``ngt_fullcar.model``. Conventions: global
+z up; rigid bodies use Tait-Bryan xyz nodes (coordinates x, y, z, roll, pitch,
+yaw); held coordinates are fixed with coordinate constraints to a ground node,
+which is exact and cheap.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass, field
+
+import exudyn as exu
+import numpy as np
+from exudyn.itemInterface import (LoadCoordinate, LoadMassProportional, MarkerBodyMass,
+                                  MarkerBodyPosition, MarkerNodeCoordinate, MarkerNodePosition,
+                                  NodeRigidBodyRxyz, Node1D, NodePointGround, ObjectConnectorCartesianSpringDamper,
+                                  ObjectConnectorCoordinate, ObjectGround, ObjectMass1D,
+                                  ObjectRigidBody, SensorBody, SensorNode, SensorObject)
+
+from ..parameters import G_ACC
+
+ESYM = exu.symbolic
+OVT = exu.OutputVariableType
+
+# rotation whose local x axis is global z: a Mass1D moving along global z
+ROT_X_TO_Z = [[0.0, 0.0, -1.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0]]
+
+_uid = itertools.count()
+
+
+def unique_prefix(stem: str) -> str:
+    """A process-unique prefix for symbolic variables (they are global in Exudyn)."""
+    return f"{stem}{next(_uid)}_"
+
+
+@dataclass
+class Builder:
+    """Holds the Exudyn system and bookkeeping while a model is assembled."""
+
+    sc: exu.SystemContainer = field(default_factory=exu.SystemContainer)
+    mbs: object = None
+    ground: int = -1
+    ground_node: int = -1
+    _ground_coord_marker: int = -1
+    keep_alive: list = field(default_factory=list)  # symbolic functions must outlive the run
+    sensors: dict = field(default_factory=dict)
+
+    def __post_init__(self):
+        self.mbs = self.sc.AddSystem()
+        self.ground = self.mbs.AddObject(ObjectGround())
+        self.ground_node = self.mbs.AddNode(NodePointGround(referenceCoordinates=[0, 0, 0]))
+        self._ground_coord_marker = self.mbs.AddMarker(
+            MarkerNodeCoordinate(nodeNumber=self.ground_node, coordinate=0))
+
+    # bodies ---------------------------------------------------------------
+    def rigid_body(self, mass: float, i_roll: float, i_pitch: float, position,
+                   free: tuple[str, ...], gravity: bool = True, i_yaw: float | None = None) -> tuple[int, int]:
+        """A rigid body at ``position`` whose coordinates not in ``free`` are held.
+
+        ``free`` names the free coordinates among x, y, z, roll, pitch, yaw.
+        Returns (object index, node index).
+        """
+        node = self.mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=list(position) + [0, 0, 0]))
+        i_yaw = i_yaw if i_yaw is not None else i_roll + i_pitch  # held; any positive value
+        body = self.mbs.AddObject(ObjectRigidBody(
+            mass=mass, inertia=[i_roll, i_pitch, i_yaw, 0, 0, 0], nodeNumber=node))
+        for k, name in enumerate(("x", "y", "z", "roll", "pitch", "yaw")):
+            if name not in free:
+                self.hold(node, k)
+        if gravity:
+            mm = self.mbs.AddMarker(MarkerBodyMass(bodyNumber=body))
+            self.mbs.AddLoad(LoadMassProportional(markerNumber=mm, loadVector=[0, 0, -G_ACC]))
+        return body, node
+
+    def vertical_mass(self, mass: float, position, gravity: bool = True) -> tuple[int, int]:
+        """A point mass moving along global z only (Mass1D); returns (object, node)."""
+        node = self.mbs.AddNode(Node1D(referenceCoordinates=[0.0]))
+        body = self.mbs.AddObject(ObjectMass1D(mass=mass, nodeNumber=node,
+                                               referencePosition=list(position),
+                                               referenceRotation=ROT_X_TO_Z))
+        if gravity and mass > 0:
+            mc = self.mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=0))
+            self.mbs.AddLoad(LoadCoordinate(markerNumber=mc, load=-mass * G_ACC))
+        return body, node
+
+    def hold(self, node: int, coordinate: int) -> int:
+        """Fix one node coordinate at its reference value (coordinate constraint)."""
+        m = self.mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
+        return self.mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[self._ground_coord_marker, m]))
+
+    def point(self, body: int, local) -> int:
+        """Position marker at a body-fixed point."""
+        return self.mbs.AddMarker(MarkerBodyPosition(bodyNumber=body, localPosition=list(local)))
+
+    def ground_point(self, position) -> int:
+        return self.mbs.AddMarker(MarkerBodyPosition(bodyNumber=self.ground, localPosition=list(position)))
+
+    def node_point(self, node: int) -> int:
+        return self.mbs.AddMarker(MarkerNodePosition(nodeNumber=node))
+
+    # force elements ---------------------------------------------------------
+    def vertical_spring(self, m_lower: int, m_upper: int, k: float, c: float, preload: float,
+                        dz0: float, user_function=None) -> int:
+        """Vertical spring-damper between two points; ``preload`` [N] compresses it at ``dz0``.
+
+        ``dz0`` is the initial z(upper) - z(lower). The force on the upper point is
+        preload - k (dz - dz0) - c dz'. Only the z direction carries force, so the
+        element acts vertically for any horizontal offset of the points.
+        """
+        offset = dz0 + (preload / k if k > 0 else 0.0)
+        kw = {}
+        if user_function is not None:
+            kw["springForceUserFunction"] = user_function
+        return self.mbs.AddObject(ObjectConnectorCartesianSpringDamper(
+            markerNumbers=[m_lower, m_upper], stiffness=[0, 0, k], damping=[0, 0, c],
+            offset=[0, 0, offset], **kw))
+
+    # sensors ------------------------------------------------------------------
+    def sensor_body(self, name: str, body: int, local, ovt) -> None:
+        self.sensors[name] = self.mbs.AddSensor(SensorBody(
+            bodyNumber=body, localPosition=list(local), outputVariableType=ovt,
+            storeInternal=True, writeToFile=False))
+
+    def sensor_node(self, name: str, node: int, ovt) -> None:
+        self.sensors[name] = self.mbs.AddSensor(SensorNode(
+            nodeNumber=node, outputVariableType=ovt, storeInternal=True, writeToFile=False))
+
+    def sensor_object(self, name: str, obj: int, ovt) -> None:
+        self.sensors[name] = self.mbs.AddSensor(SensorObject(
+            objectNumber=obj, outputVariableType=ovt, storeInternal=True, writeToFile=False))
+
+    def stored(self, name: str) -> np.ndarray:
+        """Stored sensor data: column 0 time, then the components."""
+        return np.asarray(self.mbs.GetSensorStoredData(self.sensors[name]))
+
+
+def simulation_settings(step: float, end_time: float, spectral_radius: float,
+                        newton_rel_tol: float, modified_newton: bool,
+                        output_period: float) -> exu.SimulationSettings:
+    """Generalized-alpha settings used by every run (single thread, no files)."""
+    ss = exu.SimulationSettings()
+    ti = ss.timeIntegration
+    ti.endTime = end_time
+    ti.numberOfSteps = int(round(end_time / step))
+    ti.verboseMode = 0
+    ti.generalizedAlpha.spectralRadius = spectral_radius
+    ti.generalizedAlpha.computeInitialAccelerations = True
+    ti.newton.relativeTolerance = newton_rel_tol
+    ti.newton.absoluteTolerance = 1e-6
+    ti.newton.useModifiedNewton = modified_newton
+    ti.adaptiveStep = False  # a fixed grid keeps the sampled track exact and the output uniform
+    ss.parallel.numberOfThreads = 1  # 2 threads gave wrong results with symbolic user functions
+    ss.solution.file.write = False
+    ss.solution.sensors.writePeriod = output_period
+    return ss
