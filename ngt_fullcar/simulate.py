@@ -270,7 +270,7 @@ def run_case(case: str | int = "baseline", fda_mode: str = "native",
         coupling.initialize()
     ss = simulation_settings(h, n_steps * h, sol.spectral_radius, sol.newton_rel_tol,
                              sol.modified_newton, output_period=_output_period(run.output_rate, h))
-    ss.linearSolverType = exu.LinearSolverType.EigenSparse
+    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     try:
         ok = mbs.SolveDynamic(ss)
     except Exception as exc_:  # Exudyn raises SolverError on Newton failure
@@ -343,8 +343,8 @@ def collect_series(model, exc, fda_mode: str) -> dict:
     if fda_mode == "native":
         s["fda_s_rel"] = np.stack([b.stored(f"fda{k}_damper_disp")[:, 3] for k in range(4)], 1)
         s["fda_damper_force"] = np.stack([b.stored(f"fda{k}_damper_force")[:, 3] for k in range(4)], 1)
-        # force of the plunger spring on the bogie frame, + up
-        s["fda_plunger_force"] = np.stack([-b.stored(f"fda{k}_spring_force")[:, 3] for k in range(4)], 1)
+        # force of the plunger spring on the bogie frame (marker 0 of the spring), + up
+        s["fda_plunger_force"] = np.stack([b.stored(f"fda{k}_spring_force")[:, 3] for k in range(4)], 1)
     elif fda_mode == "fmu":
         s.update(model.fmu_series())
     return s

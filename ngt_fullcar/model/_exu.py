@@ -46,6 +46,7 @@ class Builder:
     _ground_coord_marker: int = -1
     keep_alive: list = field(default_factory=list)  # symbolic functions must outlive the run
     sensors: dict = field(default_factory=dict)
+    held: list = field(default_factory=list)        # (node, coordinate) fixed to ground
 
     def __post_init__(self):
         self.mbs = self.sc.AddSystem()
@@ -87,6 +88,7 @@ class Builder:
 
     def hold(self, node: int, coordinate: int) -> int:
         """Fix one node coordinate at its reference value (coordinate constraint)."""
+        self.held.append((node, coordinate))
         m = self.mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
         return self.mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[self._ground_coord_marker, m]))
 
@@ -148,10 +150,37 @@ def simulation_settings(step: float, end_time: float, spectral_radius: float,
     ti.generalizedAlpha.spectralRadius = spectral_radius
     ti.generalizedAlpha.computeInitialAccelerations = True
     ti.newton.relativeTolerance = newton_rel_tol
-    ti.newton.absoluteTolerance = 1e-6
+    # Exudyn scales the residual by about 1/(beta h^2): round-off of the large static
+    # preloads reaches 1e-6 there, so a tighter absolute goal can never be met at rest
+    ti.newton.absoluteTolerance = 1e-4
     ti.newton.useModifiedNewton = modified_newton
     ti.adaptiveStep = False  # a fixed grid keeps the sampled track exact and the output uniform
     ss.parallel.numberOfThreads = 1  # 2 threads gave wrong results with symbolic user functions
     ss.solution.file.write = False
     ss.solution.sensors.writePeriod = output_period
     return ss
+
+
+def eigen_modes(b: Builder):
+    """Undamped eigenfrequencies [Hz] and mode shapes of the assembled system.
+
+    Exudyn linearizes the ODE2 system about the initial state (mass matrix and
+    numerically differentiated stiffness); the held coordinates are removed, so
+    only coordinate constraints to ground may be present (the baseline car).
+
+    Returns
+    -------
+    freq_hz : (m,) array, sorted
+    shapes : (n_ode2, m) array, zero on held coordinates
+    free : list of the free ODE2 indices
+    """
+    mbs = b.mbs
+    held = sorted(mbs.GetNodeODE2Index(n) + c for n, c in b.held)
+    ss = exu.SimulationSettings()
+    n = mbs.systemData.ODE2Size()
+    free = [i for i in range(n) if i not in set(held)]
+    # numberOfEigenvalues must be given: Exudyn 1.13.6 drops the vectors for 0 ("all")
+    w2, shapes = mbs.ComputeODE2Eigenvalues(ss, constrainedCoordinates=held,
+                                            numberOfEigenvalues=len(free),
+                                            ignoreAlgebraicEquations=True, useAbsoluteValues=False)
+    return np.sqrt(np.abs(w2)) / (2 * np.pi), np.asarray(shapes), free

@@ -36,17 +36,16 @@ from ..parameters import G_ACC, ModelParams
 from ._exu import ESYM, OVT, Builder, unique_prefix
 from .fda_native import add_native_fda
 
-# Reference heights of the bodies [m]. Every force element acts along global z and
-# lateral and longitudinal motion are held, so these heights only place the markers;
-# they do not change the vertical dynamics. [A]
-Z_RAIL = 0.0            # rail top (contact point)
-Z_SLEEPER = -0.10       # sleeper centre
+# Reference heights of the body centres of mass [m]. [A] Every marker lies at the
+# height of its body's centre of mass, and every force element acts along global z.
+# Then the static preloads create no geometric (pendulum) stiffness in roll and pitch,
+# which would need the lateral and longitudinal motion that this vertical model
+# holds: the model is a pure vertical model in bounce, pitch and roll, as the study's.
+Z_SLEEPER = -0.10       # sleeper with rails
 Z_BALLAST = -0.40       # ballast masses
-Z_GROUND = -0.70        # ballast support to ground
-Z_BOGIE = 0.70          # bogie-frame centre of mass
-Z_SEC_BOGIE = 0.90      # secondary spring seat on the bogie frame
-Z_SEC_CAR = 1.20        # secondary spring seat under the car body
-Z_CARBODY = 2.00        # car-body centre of mass
+Z_GROUND = -0.70        # ground under the ballast supports
+Z_BOGIE = 0.70          # bogie frames
+Z_CARBODY = 2.00        # car body
 
 FLOOR_POSITIONS = ("front", "centre", "rear")
 SIDES = (("left", +1.0), ("right", -1.0))
@@ -87,6 +86,8 @@ class FullCarModel:
     fda_points: list = field(default_factory=list)  # per FDA: (car body local, bogie body, local)
     fdas: list = field(default_factory=list)
     loads: StaticLoads | None = None
+    fmu_vars: list = field(default_factory=list)    # per FDA: (car load, bogie load) variables
+    fmu_series: object = None                      # set by the FMU coupling
 
     @property
     def mbs(self):
@@ -168,25 +169,25 @@ def build_full_car(params: ModelParams, fda: FDAParams | None = None, fda_mode: 
     bs = v.secondary_semi_width
     for j, xb in enumerate(bogie_x):
         for side, sy in SIDES:
-            m_low = b.point(bogies[j], [0, sy * bs, Z_SEC_BOGIE - Z_BOGIE])
-            car_local = [xb, sy * bs, Z_SEC_CAR - Z_CARBODY]
+            m_low = b.point(bogies[j], [0, sy * bs, 0])
+            car_local = [xb, sy * bs, 0]
             m_up = b.point(car, car_local)
             sp = b.vertical_spring(m_low, m_up, v.k_secondary, v.c_secondary, loads.secondary,
-                                   Z_SEC_CAR - Z_SEC_BOGIE)
+                                   Z_CARBODY - Z_BOGIE)
             key = f"sec_{j}{side[0]}"
             b.sensor_object(key + "_disp", sp, OVT.Displacement)
-            bogie_local = [0, sy * bs, Z_SEC_BOGIE - Z_BOGIE]
+            bogie_local = [0, sy * bs, 0]
             model.fda_points.append({"car_local": car_local,
-                                     "car_global": [xb, sy * bs, Z_SEC_CAR],
+                                     "car_global": [xb, sy * bs, Z_CARBODY],
                                      "bogie": j, "bogie_local": bogie_local,
-                                     "bogie_global": [xb, sy * bs, Z_SEC_BOGIE],
+                                     "bogie_global": [xb, sy * bs, Z_BOGIE],
                                      "car_marker": m_up, "bogie_marker": m_low, "name": key})
             if fda_mode == "native":
                 if fda is None:
                     raise ValueError("fda_mode 'native' needs an FDA")
                 k = len(model.fdas)
-                model.fdas.append(add_native_fda(b, car, car_local, [xb, sy * bs, Z_SEC_CAR],
-                                                 bogies[j], bogie_local, [xb, sy * bs, Z_SEC_BOGIE],
+                model.fdas.append(add_native_fda(b, car, car_local, [xb, sy * bs, Z_CARBODY],
+                                                 bogies[j], bogie_local, [xb, sy * bs, Z_BOGIE],
                                                  fda, symbolic, name=f"fda{k}"))
 
     # wheelsets, primary suspension, contact, track units -------------------------
@@ -229,11 +230,15 @@ def build_full_car(params: ModelParams, fda: FDAParams | None = None, fda_mode: 
             model.var_names.append(var)
             model.rate_names.append(rate_var)
             uf = contact_user_function(b, var, rate_var, symbolic)
-            m_rail = b.point(sl, [0, sy * bc, Z_RAIL - Z_SLEEPER])
-            m_wheel = b.point(ws, [0, sy * bc, Z_RAIL - r])
+            m_rail = b.point(sl, [0, sy * bc, 0])
+            m_wheel = b.point(ws, [0, sy * bc, 0])
             co = b.vertical_spring(m_rail, m_wheel, ct.k_contact, ct.c_contact, loads.contact,
-                                   0.0, user_function=uf)
+                                   r - Z_SLEEPER, user_function=uf)
             b.sensor_object(f"contact_{tag}", co, OVT.Force)
+
+    if fda_mode == "fmu":
+        from .fda_fmu_coupling import add_fmu_loads
+        model.fmu_vars = add_fmu_loads(model)
 
     # car-body sensors --------------------------------------------------------------
     zf = v.floor_height

@@ -1,0 +1,164 @@
+"""Coupling of four FDA FMU instances to the Exudyn full car (co-simulation).
+
+Scheme (explicit, one communication step per Exudyn step h)
+-----------------------------------------------------------
+At the start of the step [t_n, t_n+1] the pre-step function reads the converged
+state at t_n (coordinates, velocities, accelerations of the car body and the
+bogie frames) and computes, with the exact rigid-body kinematics of the Tait-Bryan
+nodes, the position, velocity and acceleration of each car-body attachment point
+and the position and velocity of each bogie-frame point. These are the FMU inputs
+at t_n; inside doStep the FMU integrates the plunger over [t_n, t_n+1] with the
+car acceleration and bogie velocity held (positions and velocities integrated
+consistently, see ``fda_fmu/FDA/readme.md``). Its outputs at t_n+1, the forces on
+the car body and on the bogie frame, are applied during the Exudyn step to t_n+1
+as vertical point loads at the same physical points as the native element
+(symbolic load functions reading Exudyn variables, in C++).
+
+Coupling error: the FMU sees the car-body motion of t_n extrapolated over one step,
+so the car-side force lags by O(h) in its dependence on the car's acceleration.
+That dependence is small: eliminating the plunger, the car-side force depends on
+a_c only through the effective added mass of a few kg (``FDAParams.car_added_mass``,
+1.7-6 kg for the Table 5.1 cases) on 12 t per point, which also keeps the explicit
+scheme stable. The plunger itself, with its large fluid inertance, is integrated
+inside the FMU with RK4 substeps. The measured FMU-versus-native differences are in
+``results/fmu_vs_native.md``.
+
+Positions given to the FMU are displacements from the initial (static) state, so
+the plunger starts at rest with its spring relaxed, as the native element does.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
+from exudyn.itemInterface import LoadForceVector
+
+from ..fda import FDAParams
+from ._exu import ESYM, unique_prefix
+
+
+def point_kinematics(q, qd, qdd, px: float, py: float):
+    """Vertical position, velocity, acceleration of a body point at local (px, py, 0).
+
+    The body is a Tait-Bryan xyz node with yaw held at zero: z_p = z - px cos(phi)
+    sin(theta) + py sin(phi), with (z, phi, theta) = q[2:5] (displacements).
+    """
+    z, ph, th = q[2], q[3], q[4]
+    zd, phd, thd = qd[2], qd[3], qd[4]
+    zdd, phdd, thdd = qdd[2], qdd[3], qdd[4]
+    cp, sp, ct, st = math.cos(ph), math.sin(ph), math.cos(th), math.sin(th)
+    f = cp * st
+    fd = -sp * st * phd + cp * ct * thd
+    fdd = (-cp * st * (phd * phd + thd * thd) - 2 * sp * ct * phd * thd
+           - sp * st * phdd + cp * ct * thdd)
+    g, gd, gdd = sp, cp * phd, -sp * phd * phd + cp * phdd
+    return (z - px * f + py * g, zd - px * fd + py * gd, zdd - px * fdd + py * gdd)
+
+
+def _load_function(var: str):
+    def uf(mbs, t, loadVector):
+        return [0, 0, ESYM.variables.Get(var)]
+    return uf
+
+
+def add_fmu_loads(model) -> list[tuple[str, str]]:
+    """Vertical point loads at the four car-body and bogie-frame attachment points.
+
+    Each load reads its value from an Exudyn symbolic variable, which the coupling
+    sets once per step. Returns the variable names (car, bogie) per FDA.
+    """
+    b = model.builder
+    prefix = unique_prefix("fmu")
+    names = []
+    for k, pt in enumerate(model.fda_points):
+        pair = []
+        for side, marker in (("car", pt["car_marker"]), ("bogie", pt["bogie_marker"])):
+            var = f"{prefix}{side}{k}"
+            ESYM.variables.Add(var, 0.0)
+
+            func = CreateSymbolicUserFunction(b.mbs, _load_function(var), "loadVectorUserFunction",
+                                              itemTypeName="LoadForceVector")
+            b.keep_alive.append(func)
+            b.mbs.AddLoad(LoadForceVector(markerNumber=marker, loadVector=[0, 0, 0],
+                                          loadVectorUserFunction=func))
+            pair.append(var)
+        names.append(tuple(pair))
+    return names
+
+
+class FmuCoupling:
+    """Drives one FMU instance per FDA from the Exudyn pre-step function."""
+
+    def __init__(self, model, fda: FDAParams, fmu_path: str | Path | None, step: float):
+        from .fda_fmu import FDAFmuBank
+        self.model = model
+        self.h = step
+        self.fda = fda
+        self.bank = FDAFmuBank(fmu_path, [fda] * len(model.fda_points))
+        self.fmu_path = self.bank.fmu_path
+        self.n = len(model.fda_points)
+        self.inputs = np.zeros((self.n, 5))
+        self.var_names = model.fmu_vars
+        self._out_t, self._out = [], []
+        model.fmu_series = self.series
+        self._idx = None
+
+    def _indices(self):
+        mbs = self.model.mbs
+        pts = []
+        for pt in self.model.fda_points:
+            car_i = mbs.GetNodeODE2Index(self.model.nodes["carbody"])
+            bog_i = mbs.GetNodeODE2Index(self.model.nodes[f"bogie{pt['bogie']}"])
+            pts.append((car_i, pt["car_local"][0], pt["car_local"][1],
+                        bog_i, pt["bogie_local"][0], pt["bogie_local"][1]))
+        return pts
+
+    def _read_inputs(self) -> np.ndarray:
+        sd = self.model.mbs.systemData
+        q, qd, qdd = sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt()
+        u = self.inputs
+        for k, (ci, cx, cy, bi, bx, by) in enumerate(self._idx):
+            zc, vc, ac = point_kinematics(q[ci:ci + 6], qd[ci:ci + 6], qdd[ci:ci + 6], cx, cy)
+            zb, vb, _ = point_kinematics(q[bi:bi + 6], qd[bi:bi + 6], qdd[bi:bi + 6], bx, by)
+            u[k, 0], u[k, 1], u[k, 2], u[k, 3], u[k, 4] = zc, vc, ac, zb, vb
+        return u
+
+    def initialize(self) -> None:
+        """Call after ``mbs.Assemble()``: instantiate with the initial state."""
+        self._idx = self._indices()
+        y = self.bank.initialize(0.0, self._read_inputs())
+        self._apply(0.0, y)
+
+    def _apply(self, t: float, y: np.ndarray) -> None:
+        set_var = ESYM.variables.Set
+        for k, (vc, vb) in enumerate(self.var_names):
+            set_var(vc, float(y[k, 0]))
+            set_var(vb, float(y[k, 1]))
+        self._out_t.append(t)
+        self._out.append(y.copy())
+
+    def pre_step(self, t_next: float) -> None:
+        """Step the FMUs from t_next - h to t_next with the state of t_next - h."""
+        t0 = t_next - self.h
+        y = self.bank.step(t0, self.h, self._read_inputs())
+        self._apply(t_next, y)
+
+    def series(self) -> dict:
+        """FDA outputs on the Exudyn output grid (nearest communication point)."""
+        t = np.asarray(self._out_t)
+        y = np.asarray(self._out)
+        st = self.model.builder.stored("acc_centre")[:, 0]
+        idx = np.clip(np.searchsorted(t, st - 1e-12), 0, len(t) - 1)
+        y = y[idx]
+        return {"fda_s_rel": y[:, :, 3], "fda_plunger_force": y[:, :, 1],
+                "fda_car_force": y[:, :, 0], "fda_dp": y[:, :, 4]}
+
+    def describe(self) -> dict:
+        return {"path": str(self.fmu_path), "instances": self.n, "scheme": "explicit, one doStep per Exudyn step",
+                "communication_step_s": self.h}
+
+    def close(self) -> None:
+        self.bank.close()
