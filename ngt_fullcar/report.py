@@ -158,7 +158,9 @@ def _series_fig_case(run, base, out: Path, stem: str) -> list[str]:
     a1.set_xlabel("time [s]"); a1.set_ylabel("running rms (5 s) [m/s$^2$]")
     a2.set_xlabel("time [s]"); a2.set_ylabel("running Wz (5 s) [-]")
     for a in (a1, a2):
-        a.grid(alpha=0.3); a.legend(fontsize=8)
+        a.grid(alpha=0.3)
+        if a.get_legend_handles_labels()[0]:
+            a.legend(fontsize=8)
     fig.suptitle(f"Running rms and running Sperling index, {p}")
     names.append(f"{stem}_running.png")
     _save(fig, out / names[-1])
@@ -176,7 +178,9 @@ def _series_fig_case(run, base, out: Path, stem: str) -> list[str]:
     ff = np.logspace(-1, 2, 300)
     ax2.semilogx(ff, comfort.sperling_b(ff, "vertical"), "k--", lw=1, label="B$_v$")
     ax2.set_ylabel("B$_v$ [-]")
-    ax.legend(fontsize=8, loc="lower left"); ax2.legend(fontsize=8, loc="upper right")
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8, loc="lower left")
+    ax2.legend(fontsize=8, loc="upper right")
     ax.set_title(f"PSD of the floor acceleration ({p}) with the Sperling weighting")
     names.append(f"{stem}_psd.png")
     _save(fig, out / names[-1])

@@ -329,6 +329,17 @@ def collect_series(model, exc, fda_mode: str) -> dict:
         s[f"acc_z_dyn_{p}"] = s[f"acc_z_{p}"] - s[f"acc_z_qs_{p}"]
     cb = b.stored("carbody_coords")
     s["carbody_bounce"], s["carbody_roll"], s["carbody_pitch"] = cb[:, 3], cb[:, 4], cb[:, 5]
+    # what a floor accelerometer (normal to the floor) reads, less 1 g: the car body rolls
+    # with the cant, and in a curve the quasi-static centripetal v^2 kappa (lateral
+    # motion is held, so its design value) has a component along the floor normal
+    phi = s["carbody_roll"]
+    g = 9.81
+    for p in POSITIONS:
+        s_track = exc.s(t, model.floor_x[p])
+        a_y = model.params.run.speed ** 2 * np.asarray(exc.layout.curvature(s_track), dtype=float)
+        if not model.params.track.geometry:
+            a_y = np.zeros_like(t)
+        s[f"acc_z_body_{p}"] = s[f"acc_z_{p}"] * np.cos(phi) - a_y * np.sin(phi) - g * (1 - np.cos(phi))
     s["sec_stroke"] = np.stack([b.stored(f"sec_{j}{sd}_disp")[:, 3] for j in (0, 1) for sd in "lr"], 1)
     s["sec_stroke"] -= s["sec_stroke"][0]
     s["prim_stroke"] = np.stack([b.stored(f"prim_{i}{sd}_disp")[:, 3] for i in range(4) for sd in "lr"], 1)
@@ -370,7 +381,7 @@ def summarize(series: dict, params: ModelParams, case: str, fda_mode: str,
            "evaluation_window_s": [float(t[mask][0]), float(t[mask][-1])],
            "fade_in_s": fade, "table_position": TABLE_POSITION}
     for key, sig in (("rms_acc_z_m_s2", "acc_z"), ("rms_acc_z_dyn_m_s2", "acc_z_dyn"),
-                     ("rms_acc_z_qs_m_s2", "acc_z_qs")):
+                     ("rms_acc_z_qs_m_s2", "acc_z_qs"), ("rms_acc_z_body_m_s2", "acc_z_body")):
         out[key] = {p: float(np.sqrt(np.mean(series[f"{sig}_{p}"][mask] ** 2))) for p in POSITIONS}
     out["wz"], out["a_w_rms_m_s2"], out["n_mv_vertical"] = {}, {}, {}
     for p in POSITIONS:

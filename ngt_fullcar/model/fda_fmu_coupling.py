@@ -7,9 +7,12 @@ state at t_n (coordinates, velocities, accelerations of the car body and the
 bogie frames) and computes, with the exact rigid-body kinematics of the Tait-Bryan
 nodes, the position, velocity and acceleration of each car-body attachment point
 and the position and velocity of each bogie-frame point. These are the FMU inputs
-at t_n; inside doStep the FMU integrates the plunger over [t_n, t_n+1] with the
-car acceleration and bogie velocity held (positions and velocities integrated
-consistently, see ``fda_fmu/FDA/readme.md``). Its outputs at t_n+1, the forces on
+at t_n; inside doStep the FMU integrates the plunger over [t_n, t_n+1] with the car
+acceleration and the bogie velocity extrapolated linearly, with the input rates
+we pass (the car-point jerk as a backward difference of its accelerations, the
+bogie-point acceleration from the kinematics), and positions and velocities
+integrated consistently (``fda_fmu/FDA/readme.md``). Without the rates the
+plunger error at a 1 ms step is 0.2-0.8 %; with them about 1e-5. Its outputs at t_n+1, the forces on
 the car body and on the bogie frame, are applied during the Exudyn step to t_n+1
 as vertical point loads at the same physical points as the native element
 (symbolic load functions reading Exudyn variables, in C++).
@@ -101,6 +104,8 @@ class FmuCoupling:
         self.fmu_path = self.bank.fmu_path
         self.n = len(model.fda_points)
         self.inputs = np.zeros((self.n, 5))
+        self.rates = np.zeros((self.n, 2))     # [d a_c/dt, d v_b/dt]
+        self._a_prev = None
         self.var_names = model.fmu_vars
         self._out_t, self._out = [], []
         model.fmu_series = self.series
@@ -122,8 +127,9 @@ class FmuCoupling:
         u = self.inputs
         for k, (ci, cx, cy, bi, bx, by) in enumerate(self._idx):
             zc, vc, ac = point_kinematics(q[ci:ci + 6], qd[ci:ci + 6], qdd[ci:ci + 6], cx, cy)
-            zb, vb, _ = point_kinematics(q[bi:bi + 6], qd[bi:bi + 6], qdd[bi:bi + 6], bx, by)
+            zb, vb, ab = point_kinematics(q[bi:bi + 6], qd[bi:bi + 6], qdd[bi:bi + 6], bx, by)
             u[k, 0], u[k, 1], u[k, 2], u[k, 3], u[k, 4] = zc, vc, ac, zb, vb
+            self.rates[k, 1] = ab
         return u
 
     def initialize(self) -> None:
@@ -143,7 +149,11 @@ class FmuCoupling:
     def pre_step(self, t_next: float) -> None:
         """Step the FMUs from t_next - h to t_next with the state of t_next - h."""
         t0 = t_next - self.h
-        y = self.bank.step(t0, self.h, self._read_inputs())
+        u = self._read_inputs()
+        if self._a_prev is not None:
+            self.rates[:, 0] = (u[:, 2] - self._a_prev) / self.h
+        self._a_prev = u[:, 2].copy()
+        y = self.bank.step(t0, self.h, u, self.rates)
         self._apply(t_next, y)
 
     def series(self) -> dict:
@@ -157,7 +167,7 @@ class FmuCoupling:
                 "fda_car_force": y[:, :, 0], "fda_dp": y[:, :, 4]}
 
     def describe(self) -> dict:
-        return {"path": str(self.fmu_path), "instances": self.n, "scheme": "explicit, one doStep per Exudyn step",
+        return {"path": str(self.fmu_path), "instances": self.n, "scheme": "explicit, one doStep per Exudyn step, linear input extrapolation",
                 "communication_step_s": self.h}
 
     def close(self) -> None:

@@ -1,0 +1,110 @@
+"""``ngt-fullcar fmu``: build and check the FDA FMU (fda_fmu/)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+HELP = """\
+Build the Fluid Dynamic Absorber FMU (FMI 2.0, model exchange and co-simulation)
+from the C sources in fda_fmu/, or check an FMU: fmpy's validation of the model
+description, its variables, and a standard harmonic test (car point 5 mm, bogie
+point 10 mm, 2 Hz) of the study's cases 1-5 in both sign modes against the numpy
+reference ngt_fullcar.fda.reference_response.
+
+examples:
+  ngt-fullcar fmu build                      build (if stale) into fda_fmu/build/FDA.fmu
+  ngt-fullcar fmu build --out my/FDA.fmu --force
+  ngt-fullcar fmu check                      check our FMU (built if needed)
+  ngt-fullcar fmu check other.fmu --dt 1e-3  check another FMU with the same variable names
+"""
+
+
+def register(subparsers) -> None:
+    p = subparsers.add_parser("fmu", help="build and check the FDA FMU",
+                              description=HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = p.add_subparsers(dest="fmu_command", metavar="ACTION")
+    b = sub.add_parser("build", help="build the FDA FMU from fda_fmu/ (when missing or stale)",
+                       description="Build the FDA FMU with gcc from fda_fmu/. Without --force the "
+                                   "build is skipped when the FMU is up to date (source hash).")
+    b.add_argument("--out", type=Path, default=None, metavar="PATH",
+                   help="output .fmu (default fda_fmu/build/FDA.fmu)")
+    b.add_argument("--force", action="store_true", help="rebuild even if up to date")
+    b.set_defaults(func=run_build)
+    c = sub.add_parser("check", help="validate an FMU and compare it with the numpy reference",
+                       description="Validate an FDA FMU (fmpy), list its variables and run the "
+                                   "standard harmonic test against the numpy reference; exit 1 "
+                                   "if validation reports problems or the error exceeds --tol.")
+    c.add_argument("path", nargs="?", type=Path, default=None, metavar="PATH",
+                   help="the .fmu (default: ours, built if needed)")
+    c.add_argument("--dt", type=float, default=1e-4,
+                   help="communication step [s] of the test (default 1e-4)")
+    c.add_argument("--duration-s", type=float, default=1.0, help="test duration [s] (default 1)")
+    c.add_argument("--tol", type=float, default=1e-5,
+                   help="largest allowed max relative error (default 1e-5)")
+    c.set_defaults(func=run_check)
+    p.set_defaults(func=lambda args: (p.print_help(), 0)[1])
+
+
+def run_build(args) -> int:
+    from ..fmu_build import build_fmu, default_fmu_path, fmu_path, is_stale, read_build_info
+    out = args.out
+    if out is not None and out.suffix != ".fmu":
+        from ..cli import UserError
+        raise UserError(f"--out {str(out)!r} must end in .fmu")
+    if args.force:
+        path = build_fmu(out)
+        what = "built"
+    else:
+        stale = is_stale(out if out is not None else default_fmu_path())
+        path = fmu_path(out)
+        what = "built" if stale else "up to date"
+    info = read_build_info(path) or {}
+    print(f"{path} ({what})")
+    print(f"  source sha256 {info.get('source_sha256', '?')[:16]}..., platform "
+          f"{info.get('platform', '?')}, needs {info.get('glibc_needed') or 'unknown glibc'}")
+    return 0
+
+
+def run_check(args) -> int:
+    from fmpy import read_model_description
+    from fmpy.validation import validate_fmu
+
+    from ..cli import UserError
+    from ..fda import PRESETS
+    from ..model.fda_fmu import STANDARD_HARMONIC, reference_check
+    if not (args.dt > 0 and args.duration_s > 0 and args.tol > 0):
+        raise UserError("--dt, --duration-s and --tol must be > 0")
+    if args.path is None:
+        from ..fmu_build import fmu_path
+        path = fmu_path()
+    else:
+        path = args.path
+        if not path.is_file():
+            raise UserError(f"FMU {str(path)!r} does not exist")
+    problems = validate_fmu(str(path))
+    print(f"{path}")
+    print(f"validation: {'no problems' if not problems else f'{len(problems)} problem(s)'}")
+    for pr in problems:
+        print(f"  - {pr}")
+    md = read_model_description(str(path))
+    print(f"\n{'variable':<16} {'causality':<20} {'variability':<11} {'unit':<8} start")
+    for v in md.modelVariables:
+        unit = v.unit or (v.declaredType.unit if v.declaredType is not None else "") or ""
+        print(f"{v.name:<16} {v.causality:<20} {v.variability:<11} {unit:<8} "
+              f"{'' if v.start is None else v.start}")
+    names = [f"case{i}" for i in range(1, 6)]
+    fdas = [PRESETS[n].replace(sign_mode=m) for m in ("exact", "atan") for n in names]
+    labels = [f"{n}/{m}" for m in ("exact", "atan") for n in names]
+    err = reference_check(path, fdas, duration=args.duration_s, dt=args.dt)
+    h = STANDARD_HARMONIC
+    print(f"\nharmonic test: z_c {h['amp_c']} m, z_b {h['amp_b']} m at {h['freq']} Hz "
+          f"(phase {h['phase_b']} rad), {args.duration_s} s, dt {args.dt} s; "
+          "max |FMU - reference| / max |reference|")
+    print(f"{'case/sign':<12} {'F_car':>9} {'F_bogie':>9} {'z_pi':>9} {'s_rel':>9} {'dp':>9}")
+    for lab, e in zip(labels, err):
+        print(f"{lab:<12} " + " ".join(f"{x:9.2e}" for x in e))
+    worst = float(err.max())
+    ok = worst <= args.tol and not problems
+    print(f"max relative error {worst:.3e} (tolerance {args.tol:g}): {'OK' if ok else 'FAILED'}")
+    return 0 if ok else 1

@@ -1,0 +1,458 @@
+"""FMU bank: N co-simulation instances of the FDA FMU driven once per time step.
+
+Exudyn-free and lean: a simulation's pre-step function calls :meth:`FDAFmuBank.step`
+~1e5 times per run, so every instance is instantiated once, the value-reference and
+value arrays are preallocated ctypes buffers (with numpy views on them), and the FMI
+functions are called directly through ctypes, without fmpy's per-call wrappers.
+
+Row order of the (n, 5) arrays
+------------------------------
+inputs  ``[z_c, v_c, a_c, z_b, v_b]``  = car_pos_in, carvel_in, caracc_in, frame_pos_in,
+framevel_in: absolute vertical position / velocity / acceleration of the car-body
+point and position / velocity of the bogie-frame point (z up, SI).
+
+outputs ``[F_car, F_bogie, z_pi, s_rel, dp]`` = carforce_out, frameforce_out,
+plunger_pos_out, s_rel_out, dp_out: force ON the car body and ON the bogie frame
+(positive up) [N], plunger position [m], z_pi - z_c [m], pressure loss [Pa].
+
+Inputs within a step
+--------------------
+``step(t, dt, inputs)`` sets the inputs as their values at ``t`` and calls doStep
+over [t, t + dt]. Inside, the FMU holds the car acceleration and the bogie velocity
+and integrates them (v_c = v_c(t) + a_c (tau - t), z_b = z_b(t) + v_b (tau - t)),
+unless ``input_rates = [da_c/dt, dv_b/dt]`` are given: then those two are
+extrapolated linearly (fmi2SetRealInputDerivatives, valid for this step only). The
+outputs returned are at t + dt, with the inputs extrapolated to t + dt the same way.
+:meth:`evaluate` re-evaluates the outputs for corrected inputs without stepping
+(the car force depends directly on a_c).
+
+Any FMU with the same variable names (and the FDA parameters alpha, R, stroke, beta,
+rho, m_pi, k_pi, atf, sign_mode) can be driven by this bank.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import shutil
+import tempfile
+from ctypes import byref, c_double, c_int, c_uint, c_void_p
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from ..cli import UserError
+from ..fda import FDAParams
+
+INPUT_NAMES = ("car_pos_in", "carvel_in", "caracc_in", "frame_pos_in", "framevel_in")
+OUTPUT_NAMES = ("carforce_out", "frameforce_out", "plunger_pos_out", "s_rel_out", "dp_out")
+#: inputs whose first derivatives ``input_rates`` gives
+RATE_NAMES = ("caracc_in", "framevel_in")
+STATE_NAMES = ("z_pi", "v_pi")
+REAL_PARAMETERS = ("alpha", "R", "stroke", "beta", "rho", "m_pi", "k_pi", "atf")
+SIGN_MODE_CODES = {"exact": 0, "atan": 1}
+
+_OK_OR_WARNING = 1  # fmi2OK = 0, fmi2Warning = 1; anything larger is a failure
+
+
+class FMUError(RuntimeError):
+    """An FMI call of the bank failed; the message has the FMU's last log line."""
+
+
+class BankState:
+    """FMU-state snapshot of a bank: one fmi2FMUstate pointer per instance and the time."""
+
+    __slots__ = ("ptrs", "t")
+
+    def __init__(self, ptrs):
+        self.ptrs = ptrs
+        self.t = None
+
+
+class FDAFmuBank:
+    """N instances of an FDA co-simulation FMU, one per suspension point.
+
+    Parameters
+    ----------
+    fmu_path : path or None
+        The .fmu; None builds / reuses ours (:func:`ngt_fullcar.fmu_build.fmu_path`).
+    fdas : list of FDAParams
+        One per instance (the full car has 4).
+    internal_step : float, optional
+        The FMU's largest RK4 substep [s] (parameter ``internal_step``); None keeps
+        the FMU's default (1e-4 s).
+    name : str
+        Instance name prefix (instances are ``name0``, ``name1``, ...).
+    """
+
+    def __init__(self, fmu_path: str | Path | None, fdas: Sequence[FDAParams],
+                 internal_step: float | None = None, name: str = "fda"):
+        from fmpy import extract, read_model_description
+        from fmpy.fmi2 import FMU2Slave, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE
+        from fmpy import fmi2 as _fmi2
+
+        if fmu_path is None:
+            from ..fmu_build import fmu_path as _build
+            fmu_path = _build()
+        fmu_path = Path(fmu_path)
+        if not fmu_path.is_file():
+            raise UserError(f"FMU not found: {fmu_path}")
+        fdas = list(fdas)
+        if not fdas:
+            raise UserError("FDAFmuBank needs at least one FDAParams")
+        for f in fdas:
+            if not isinstance(f, FDAParams):
+                raise UserError(f"FDAFmuBank: expected FDAParams, got {type(f).__name__}")
+        md = read_model_description(str(fmu_path))
+        if md.coSimulation is None:
+            raise UserError(f"{fmu_path.name} has no co-simulation interface")
+        vars_ = {v.name: v for v in md.modelVariables}
+        need = [*INPUT_NAMES, *OUTPUT_NAMES, *REAL_PARAMETERS, "sign_mode"]
+        if internal_step is not None:
+            need.append("internal_step")
+        missing = [n for n in need if n not in vars_]
+        if missing:
+            raise UserError(f"{fmu_path.name} lacks the variables {', '.join(missing)} "
+                            "(an FDA FMU must use the names of fda_fmu/FDA/readme.md)")
+        self.n = len(fdas)
+        self.fdas = fdas
+        self.fmu_path = fmu_path
+        self.model_description = md
+        self._vars = vars_
+        self._unzip = extract(str(fmu_path), unzipdir=tempfile.mkdtemp(prefix="fda_fmu_bank_"))
+        self._log: list[str] = []
+        self._closed = False
+        self._states: list[BankState] = []
+        self._t = None
+
+        def _logger(env, instance, status, category, message):
+            text = message.decode("utf-8", "replace") if message else ""
+            inst = instance.decode("utf-8", "replace") if instance else "?"
+            self._log.append(f"[{inst}] {text}")
+            if len(self._log) > 200:
+                del self._log[:100]
+
+        self._logger_cb = fmi2CallbackLoggerTYPE(_logger)
+        self._callbacks = fmi2CallbackFunctions()
+        self._callbacks.logger = self._logger_cb
+        self._callbacks.allocateMemory = _fmi2.defaultCallbacks.allocateMemory
+        self._callbacks.freeMemory = _fmi2.defaultCallbacks.freeMemory
+
+        self.slaves = []
+        try:
+            for i in range(self.n):
+                s = FMU2Slave(guid=md.guid, unzipDirectory=self._unzip,
+                              modelIdentifier=md.coSimulation.modelIdentifier,
+                              instanceName=f"{name}{i}")
+                s.instantiate(callbacks=self._callbacks, loggingOn=False)
+                self.slaves.append(s)
+        except Exception as exc:
+            self._free_all()
+            raise FMUError(f"instantiating {fmu_path.name} failed: {exc}; {self._last_log()}") from exc
+
+        n = self.n
+        f = self.slaves[0]._functions
+        self._set_real = f["fmi2SetReal"]
+        self._get_real = f["fmi2GetReal"]
+        self._do_step = f["fmi2DoStep"]
+        self._set_der = f["fmi2SetRealInputDerivatives"]
+        self._get_dd = f["fmi2GetDirectionalDerivative"]
+        self._get_state_f = f["fmi2GetFMUstate"]
+        self._set_state_f = f["fmi2SetFMUstate"]
+        self._free_state_f = f["fmi2FreeFMUstate"]
+        self._comps = [s.component for s in self.slaves]
+
+        vr = lambda names: (c_uint * len(names))(*(vars_[x].valueReference for x in names))  # noqa: E731
+        self._vr_in = vr(INPUT_NAMES)
+        self._vr_out = vr(OUTPUT_NAMES)
+        self._vr_rates = vr(RATE_NAMES)
+        self._order = (c_int * 2)(1, 1)
+        # one contiguous buffer per kind; per-instance ctypes views and one numpy view
+        self._buf_in = (c_double * (5 * n))()
+        self._buf_out = (c_double * (5 * n))()
+        self._buf_rates = (c_double * (2 * n))()
+        self._u = np.ctypeslib.as_array(self._buf_in).reshape(n, 5)
+        self._y = np.ctypeslib.as_array(self._buf_out).reshape(n, 5)
+        self._r = np.ctypeslib.as_array(self._buf_rates).reshape(n, 2)
+        sz = ctypes.sizeof(c_double)
+        self._u_i = [(c_double * 5).from_buffer(self._buf_in, 5 * i * sz) for i in range(n)]
+        self._y_i = [(c_double * 5).from_buffer(self._buf_out, 5 * i * sz) for i in range(n)]
+        self._r_i = [(c_double * 2).from_buffer(self._buf_rates, 2 * i * sz) for i in range(n)]
+        self._shape = (n, 5)
+        self.internal_step = internal_step
+        self.initialized = False
+
+    # ------------------------------------------------------------------ helpers
+    def _last_log(self) -> str:
+        return self._log[-1] if self._log else "(no log message)"
+
+    def _fail(self, what: str, i: int, status: int) -> None:
+        raise FMUError(f"{what} failed for instance {i} with status {status}: {self._last_log()}")
+
+    def _check_inputs(self, inputs) -> np.ndarray:
+        u = np.asarray(inputs, dtype=float)
+        if u.shape != (self.n, 5):
+            raise ValueError(f"inputs must have shape ({self.n}, 5) [z_c, v_c, a_c, z_b, v_b], "
+                             f"got {u.shape}")
+        return u
+
+    def _require_init(self) -> None:
+        if self._closed:
+            raise FMUError("the FMU bank is closed")
+        if not self.initialized:
+            raise FMUError("call initialize() first")
+
+    # ------------------------------------------------------------------ API
+    def initialize(self, t0: float, inputs, z_pi0=None, v_pi0=None) -> np.ndarray:
+        """Set parameters, inputs and plunger states; leave initialization mode.
+
+        Parameters
+        ----------
+        t0 : float
+            Start time [s].
+        inputs : array (n, 5)
+            ``[z_c, v_c, a_c, z_b, v_b]`` at t0.
+        z_pi0, v_pi0 : array (n,) or None
+            Initial plunger position and velocity; default ``z_pi0 = z_b`` (plunger
+            spring relaxed) and ``v_pi0 = v_b`` (moving with the bogie point).
+
+        Returns
+        -------
+        outputs (n, 5) ``[F_car, F_bogie, z_pi, s_rel, dp]`` at t0.
+        """
+        if self._closed:
+            raise FMUError("the FMU bank is closed")
+        u = self._check_inputs(inputs)
+        z0 = u[:, 3] if z_pi0 is None else np.broadcast_to(np.asarray(z_pi0, float), (self.n,))
+        v0 = u[:, 4] if v_pi0 is None else np.broadcast_to(np.asarray(v_pi0, float), (self.n,))
+        vs = self._vars
+        for i, (s, fda) in enumerate(zip(self.slaves, self.fdas)):
+            try:
+                if self.initialized:
+                    s.reset()
+                s.setupExperiment(startTime=float(t0))
+                s.enterInitializationMode()
+                names = list(REAL_PARAMETERS)
+                vals = [float(getattr(fda, p)) for p in REAL_PARAMETERS]
+                if self.internal_step is not None:
+                    names.append("internal_step")
+                    vals.append(float(self.internal_step))
+                s.setReal([vs[x].valueReference for x in names], vals)
+                s.setInteger([vs["sign_mode"].valueReference], [SIGN_MODE_CODES[fda.sign_mode]])
+                s.setReal([vs[x].valueReference for x in INPUT_NAMES], [float(x) for x in u[i]])
+                if "z_pi" in vs and "v_pi" in vs:
+                    s.setReal([vs["z_pi"].valueReference, vs["v_pi"].valueReference],
+                              [float(z0[i]), float(v0[i])])
+                elif z_pi0 is not None or v_pi0 is not None:
+                    raise UserError(f"{self.fmu_path.name} has no states z_pi, v_pi to set")
+                s.exitInitializationMode()
+            except UserError:
+                raise
+            except Exception as exc:
+                raise FMUError(f"initializing instance {i} failed: {exc}; {self._last_log()}") from exc
+        self.initialized = True
+        self._t = float(t0)
+        return self.get_outputs()
+
+    def get_outputs(self) -> np.ndarray:
+        """Current outputs (n, 5) ``[F_car, F_bogie, z_pi, s_rel, dp]`` (a copy)."""
+        self._require_init()
+        get, vr = self._get_real, self._vr_out
+        for i, c in enumerate(self._comps):
+            st = get(c, vr, 5, self._y_i[i])
+            if st > _OK_OR_WARNING:
+                self._fail("fmi2GetReal", i, st)
+        return self._y.copy()
+
+    def evaluate(self, inputs) -> np.ndarray:
+        """Set ``inputs`` (n, 5) at the current time and return the outputs, no step."""
+        self._require_init()
+        self._u[:] = self._check_inputs(inputs)
+        setr, getr, vin, vout = self._set_real, self._get_real, self._vr_in, self._vr_out
+        for i, c in enumerate(self._comps):
+            st = setr(c, vin, 5, self._u_i[i])
+            if st > _OK_OR_WARNING:
+                self._fail("fmi2SetReal", i, st)
+            st = getr(c, vout, 5, self._y_i[i])
+            if st > _OK_OR_WARNING:
+                self._fail("fmi2GetReal", i, st)
+        return self._y.copy()
+
+    def step(self, t: float, dt: float, inputs, input_rates=None) -> np.ndarray:
+        """Set the inputs at ``t``, doStep(t, dt), return the outputs (n, 5) at t + dt.
+
+        ``input_rates`` (n, 2) = ``[da_c/dt, dv_b/dt]`` (optional) extrapolates the car
+        acceleration and bogie velocity linearly over this step; without it they are
+        held. The returned array is a copy.
+        """
+        if not self.initialized or self._closed:
+            self._require_init()
+        if np.shape(inputs) != self._shape:
+            self._check_inputs(inputs)
+        self._u[:] = inputs
+        setr, dostep, getr = self._set_real, self._do_step, self._get_real
+        vin, vout = self._vr_in, self._vr_out
+        if input_rates is not None:
+            if np.shape(input_rates) != (self.n, 2):
+                raise ValueError(f"input_rates must have shape ({self.n}, 2) [da_c/dt, dv_b/dt], "
+                                 f"got {np.shape(input_rates)}")
+            self._r[:] = input_rates
+            setd, vrr, order = self._set_der, self._vr_rates, self._order
+        u_i, y_i, r_i = self._u_i, self._y_i, self._r_i
+        for i, c in enumerate(self._comps):
+            st = setr(c, vin, 5, u_i[i])
+            if input_rates is not None and st <= _OK_OR_WARNING:
+                st = setd(c, vrr, 2, order, r_i[i])
+            if st <= _OK_OR_WARNING:
+                st = dostep(c, t, dt, 1)
+                if st > _OK_OR_WARNING:
+                    self._fail(f"fmi2DoStep(t={t!r}, dt={dt!r})", i, st)
+                st = getr(c, vout, 5, y_i[i])
+            if st > _OK_OR_WARNING:
+                self._fail("setting inputs / getting outputs", i, st)
+        self._t = t + dt
+        return self._y.copy()
+
+    @property
+    def time(self) -> float | None:
+        """Time of the last communication point [s] (None before initialize)."""
+        return self._t
+
+    def get_state(self, state: "BankState | None" = None) -> "BankState":
+        """Snapshot of all instances (fmi2GetFMUstate) and the time, for retrying a step.
+
+        Pass a previous snapshot as ``state`` to overwrite it without allocating.
+        Snapshots are freed by :meth:`free_state` or :meth:`close`.
+        """
+        self._require_init()
+        if state is None:
+            state = BankState([c_void_p() for _ in range(self.n)])
+            self._states.append(state)
+        for i, c in enumerate(self._comps):
+            st = self._get_state_f(c, byref(state.ptrs[i]))
+            if st > _OK_OR_WARNING:
+                self._fail("fmi2GetFMUstate", i, st)
+        state.t = self._t
+        return state
+
+    def set_state(self, state: "BankState") -> None:
+        """Restore a snapshot of :meth:`get_state` (the time too)."""
+        self._require_init()
+        for i, c in enumerate(self._comps):
+            st = self._set_state_f(c, state.ptrs[i])
+            if st > _OK_OR_WARNING:
+                self._fail("fmi2SetFMUstate", i, st)
+        self._t = state.t
+
+    def free_state(self, state: "BankState") -> None:
+        """Free a snapshot's FMU states."""
+        if self._closed:
+            return
+        for i, c in enumerate(self._comps):
+            if state.ptrs[i]:
+                self._free_state_f(c, byref(state.ptrs[i]))
+        if state in self._states:
+            self._states.remove(state)
+
+    def jacobian(self) -> np.ndarray:
+        """d(outputs)/d(inputs), shape (n, 5, 5), analytic (fmi2GetDirectionalDerivative).
+
+        ``J[i, k, j]`` is d output k / d input j of instance i at the current point,
+        e.g. ``J[:, 0, 2]`` = dF_car/da_c = -(car added mass).
+        """
+        self._require_init()
+        J = np.empty((self.n, 5, 5))
+        seed = (c_double * 1)(1.0)
+        dv = (c_double * 5)()
+        for i, c in enumerate(self._comps):
+            for j in range(5):
+                known = (c_uint * 1)(self._vr_in[j])
+                st = self._get_dd(c, self._vr_out, 5, known, 1, seed, dv)
+                if st > _OK_OR_WARNING:
+                    self._fail("fmi2GetDirectionalDerivative", i, st)
+                J[i, :, j] = dv[:]
+        return J
+
+    def close(self) -> None:
+        """Free all FMU states and instances and delete the extracted FMU."""
+        if self._closed:
+            return
+        for state in list(self._states):
+            self.free_state(state)
+        self._free_all()
+        self._closed = True
+
+    def _free_all(self) -> None:
+        for s in getattr(self, "slaves", []):
+            try:
+                s.freeInstance()
+            except Exception:  # pragma: no cover - best effort cleanup
+                pass
+        self.slaves = []
+        self._comps = []
+        shutil.rmtree(self._unzip, ignore_errors=True)
+
+    def __enter__(self) -> "FDAFmuBank":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def __del__(self):  # pragma: no cover - safety net
+        try:
+            self.close()
+        except Exception:
+            pass
+
+
+# ---------------------------------------------------------------------------
+# check against the numpy reference (used by ``ngt-fullcar fmu check``)
+# ---------------------------------------------------------------------------
+
+def harmonic_with_rates(amp_c: float, amp_b: float, freq: float, phase_b: float = 0.0):
+    """t -> (z_c, v_c, a_c, z_b, v_b, da_c/dt, dv_b/dt) of :func:`ngt_fullcar.fda.harmonic_motion`."""
+    import math
+    w = 2 * math.pi * freq
+
+    def motion(t):
+        s, c = math.sin(w * t), math.cos(w * t)
+        sb, cb = math.sin(w * t + phase_b), math.cos(w * t + phase_b)
+        return (amp_c * s, amp_c * w * c, -amp_c * w * w * s, amp_b * sb, amp_b * w * cb,
+                -amp_c * w ** 3 * c, -amp_b * w * w * sb)
+    return motion
+
+
+#: the standard harmonic check: car point 5 mm, bogie point 10 mm at 2 Hz, 0.5 rad apart
+STANDARD_HARMONIC = {"amp_c": 0.005, "amp_b": 0.010, "freq": 2.0, "phase_b": 0.5}
+
+
+def reference_check(fmu_path, fdas: Sequence[FDAParams], duration: float = 1.0, dt: float = 1e-4,
+                    internal_step: float | None = None, harmonic: dict | None = None) -> np.ndarray:
+    """Max relative error of the FMU (co-simulation, one bank) against the reference.
+
+    Runs :data:`STANDARD_HARMONIC` (or ``harmonic``) for each FDA, with exact input
+    rates, and compares with :func:`ngt_fullcar.fda.reference_response` (plunger
+    starting at z_b, v_b). Returns an array (len(fdas), 5): for each output
+    ``[F_car, F_bogie, z_pi, s_rel, dp]``, max |FMU - reference| / max |reference|.
+    """
+    from ..fda import harmonic_motion, reference_response
+    h = dict(STANDARD_HARMONIC if harmonic is None else harmonic)
+    full = harmonic_with_rates(**h)
+    n_steps = int(round(duration / dt))
+    t = np.arange(n_steps + 1) * dt
+    m = np.array([full(tk) for tk in t])
+    u, rates = m[:, :5], m[:, 5:]
+    n = len(fdas)
+    ys = np.empty((len(t), n, 5))
+    with FDAFmuBank(fmu_path, fdas, internal_step=internal_step, name="check") as bank:
+        ys[0] = bank.initialize(0.0, np.tile(u[0], (n, 1)))
+        for k in range(n_steps):
+            ys[k + 1] = bank.step(t[k], dt, np.tile(u[k], (n, 1)), np.tile(rates[k], (n, 1)))
+    keys = ("force_car", "force_bogie", "z_pi", "s_rel", "dp")
+    err = np.empty((n, 5))
+    motion = harmonic_motion(**h)
+    for i, fda in enumerate(fdas):
+        ref = reference_response(fda, motion, t, z_pi0=u[0, 3], v_pi0=u[0, 4])
+        for j, key in enumerate(keys):
+            err[i, j] = np.max(np.abs(ys[:, i, j] - ref[key])) / np.max(np.abs(ref[key]))
+    return err

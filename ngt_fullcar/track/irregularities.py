@@ -1,0 +1,232 @@
+"""Random-phase synthesis of track irregularities from a one-sided PSD.
+
+Method
+------
+On a periodic grid x_k = k dx, k = 0 .. N-1, the profile is the sum of cosines
+
+    z(x) = sum_m A_m cos(Omega_m x + phi_m),   Omega_m = 2 pi m / (N dx),
+    A_m = sqrt(2 S(Omega_m) dOmega),           dOmega = 2 pi / (N dx),
+
+over every grid frequency with lambda_min <= 2 pi / Omega_m <= lambda_max, with
+independent phases phi_m uniform on [0, 2 pi). Each cosine carries the variance
+A_m^2 / 2 = S(Omega_m) dOmega, so the variance of the profile in any band is the
+Riemann sum of the one-sided S over that band (variance = integral of S dOmega).
+The sum is evaluated with one inverse real FFT, O(N log N); its exact
+derivative dz/dx (the same sum times i Omega_m) comes from a second one.
+
+The amplitudes are deterministic (random phase, not random amplitude): the
+realized spectrum has no estimator scatter, only the phases are random. This is
+the "random phase shift" method the study names (Appendix B).
+
+Reproducibility
+---------------
+Phases are drawn for *every* FFT bin, in order, from the generator given, so a
+seed gives bit-identical profiles, and changing the band [lambda_min,
+lambda_max] leaves the phases of the remaining components unchanged. Vertical
+and crosslevel use independent streams spawned from ``SeedSequence(seed)``.
+
+Defaults (in :class:`ngt_fullcar.parameters.TrackParams`): 3 m to 150 m, dx =
+0.1 m. 3 m is the short end of ERRI B176's measured range; 150 m reaches 0.8 Hz
+at 440 km/h, below car-body bounce and pitch, as EN 14363 (D2 range) asks at high
+speed; 0.1 m gives 30 points per shortest wave.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import fft as sfft
+
+from ..parameters import ParameterError, TrackParams, check_positive
+from .psd import erri_psd
+
+#: period of the synthesized profile [m] unless a run needs a longer track: the
+#: Test Track 3 layout length, so that every case of a study (any speed or
+#: duration that fits) sees the same irregularities for the same seed.
+SYNTHESIS_LENGTH = 13000.0
+
+
+def _check_band(lambda_min: float, lambda_max: float, dx: float) -> None:
+    check_positive("lambda_min", lambda_min)
+    check_positive("lambda_max", lambda_max)
+    check_positive("dx", dx)
+    if lambda_min >= lambda_max:
+        raise ParameterError(f"lambda_min = {lambda_min!r} is not allowed: must be "
+                             f"< lambda_max = {lambda_max!r} [m]")
+    if dx > lambda_min / 4:
+        raise ParameterError(f"dx = {dx!r} is not allowed: must be <= lambda_min/4 = "
+                             f"{lambda_min / 4} m (at least 4 points per shortest wave)")
+
+
+def check_seed(seed) -> int:
+    """Return ``seed`` if it is an integer >= 0, else raise ParameterError."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ParameterError(f"seed = {seed!r} is not allowed: must be an integer >= 0")
+    return int(seed)
+
+
+def synthesize(n: int, dx: float, psd: str, lambda_min: float, lambda_max: float,
+               rng: np.random.Generator, n_period: int | None = None
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """Random-phase profile and its slope on x_k = k dx, k = 0 .. n-1.
+
+    Parameters
+    ----------
+    n : int
+        Number of points returned.
+    dx : float
+        Grid spacing [m].
+    psd : str
+        ERRI B176 spectrum name (:data:`ngt_fullcar.parameters.PSD_NAMES`).
+    lambda_min, lambda_max : float
+        Wavelength band synthesized [m].
+    rng : numpy.random.Generator
+        Source of the phases (one uniform draw per FFT bin).
+    n_period : int, optional
+        Period of the profile in points; default ``max(n, ceil(4 lambda_max/dx))``
+        so that the longest wave fits at least four times.
+
+    Returns
+    -------
+    z, dz : numpy.ndarray
+        Profile [m, or rad for crosslevel] and its exact derivative d z/d x
+        [1/1, or rad/m], shape (n,).
+    """
+    _check_band(lambda_min, lambda_max, dx)
+    if n < 1:
+        raise ParameterError(f"n = {n!r} is not allowed: must be >= 1 point")
+    if n_period is None:
+        n_period = max(n, math.ceil(4 * lambda_max / dx))
+    if n_period < n:
+        raise ParameterError(f"n_period = {n_period} is not allowed: must be >= n = {n}")
+    nb = n_period // 2 + 1
+    k = np.arange(nb)
+    d_omega = 2 * np.pi / (n_period * dx)
+    omega = k * d_omega
+    phase = rng.uniform(0.0, 2 * np.pi, size=nb)  # drawn for every bin: band-independent
+    with np.errstate(divide="ignore"):
+        lam = np.where(k > 0, 2 * np.pi / np.where(k > 0, omega, 1.0), np.inf)
+    # the bin at Nyquist (even n_period) is excluded: its cosine cannot carry a phase,
+    # and dx <= lambda_min/4 keeps it out of band anyway
+    band = (lam >= lambda_min) & (lam <= lambda_max) & (k > 0) & (2 * k < n_period)
+    amp = np.zeros(nb)
+    amp[band] = np.sqrt(2.0 * erri_psd(psd, omega[band]) * d_omega)
+    # irfft: x_j = (2/N) |X_m| cos(...) for 0 < m < N/2, hence X_m = N A_m / 2
+    spec = (0.5 * n_period) * amp * np.exp(1j * phase)
+    z = sfft.irfft(spec, n_period)[:n]
+    dz = sfft.irfft(1j * omega * spec, n_period)[:n]
+    return z, dz
+
+
+def random_profile(x, psd: str = "vertical-high", lambda_min: float = 3.0,
+                   lambda_max: float = 150.0, seed: int = 1) -> np.ndarray:
+    """Random-phase irregularity on a given uniform grid ``x`` [m].
+
+    The profile is periodic with period ``max(len(x), ceil(4 lambda_max/dx))`` points
+    and starts at ``x[0]`` (only the spacing of ``x`` matters).
+
+    Parameters
+    ----------
+    x : array_like
+        Uniformly spaced, increasing positions [m], at least 2.
+    psd, lambda_min, lambda_max :
+        Spectrum name and wavelength band [m].
+    seed : int
+        Seed of ``numpy.random.default_rng``; same seed, same profile (bit-identical).
+
+    Returns
+    -------
+    numpy.ndarray
+        z(x) [m] (crosslevel spectra: angle [rad]).
+    """
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 1 or x.size < 2:
+        raise ParameterError("x must be a 1-D grid of at least 2 positions [m]")
+    dx = (x[-1] - x[0]) / (x.size - 1)
+    if not (dx > 0) or not np.allclose(np.diff(x), dx, rtol=1e-6, atol=1e-9 * abs(dx)):
+        raise ParameterError("x must be uniformly spaced and increasing")
+    z, _ = synthesize(x.size, dx, psd, lambda_min, lambda_max,
+                      np.random.default_rng(check_seed(seed)))
+    return z
+
+
+@dataclass(frozen=True)
+class RailIrregularities:
+    """Irregularities on the periodic grid x_k = k dx, k = 0 .. n-1.
+
+    Attributes
+    ----------
+    dx : float
+        Grid spacing [m].
+    vertical, d_vertical : numpy.ndarray
+        Vertical (mean of the two rails) irregularity [m] and its slope [-].
+    crosslevel, d_crosslevel : numpy.ndarray
+        Crosslevel angle phi [rad] and its derivative [rad/m].
+    semi_width : float
+        Half distance of the contact points [m].
+    """
+
+    dx: float
+    vertical: np.ndarray
+    d_vertical: np.ndarray
+    crosslevel: np.ndarray
+    d_crosslevel: np.ndarray
+    semi_width: float
+
+    @property
+    def n(self) -> int:
+        """Number of grid points (the period)."""
+        return self.vertical.size
+
+    @property
+    def left(self) -> np.ndarray:
+        """Left rail z_v + b phi [m]."""
+        return self.vertical + self.semi_width * self.crosslevel
+
+    @property
+    def right(self) -> np.ndarray:
+        """Right rail z_v - b phi [m]."""
+        return self.vertical - self.semi_width * self.crosslevel
+
+    @property
+    def d_left(self) -> np.ndarray:
+        """Slope of the left rail [-]."""
+        return self.d_vertical + self.semi_width * self.d_crosslevel
+
+    @property
+    def d_right(self) -> np.ndarray:
+        """Slope of the right rail [-]."""
+        return self.d_vertical - self.semi_width * self.d_crosslevel
+
+
+def rail_irregularities(track: TrackParams, seed: int, length: float = SYNTHESIS_LENGTH,
+                        semi_width: float = 0.75) -> RailIrregularities:
+    """Left/right rail irregularities from independent vertical and crosslevel realizations.
+
+    z_left = z_v + b phi, z_right = z_v - b phi, with z_v from ``track.psd_vertical``
+    and phi [rad] from ``track.psd_crosslevel``, b = ``semi_width`` [m]. The two
+    realizations use the two children of ``numpy.random.SeedSequence(seed)``.
+
+    Parameters
+    ----------
+    track : TrackParams
+        Spectra, band [lambda_min, lambda_max] and spacing dx.
+    seed : int
+        Irregularity seed (integer >= 0).
+    length : float
+        Period of the profile [m]; rounded up to whole dx.
+    semi_width : float
+        Contact-point half distance b [m]; 0.75 m.
+    """
+    check_seed(seed)
+    check_positive("length", length)
+    check_positive("semi_width", semi_width)
+    n = max(2, math.ceil(length / track.dx - 1e-9))
+    ss_vertical, ss_cross = np.random.SeedSequence(int(seed)).spawn(2)
+    zv, dzv = synthesize(n, track.dx, track.psd_vertical, track.lambda_min,
+                         track.lambda_max, np.random.default_rng(ss_vertical), n)
+    ph, dph = synthesize(n, track.dx, track.psd_crosslevel, track.lambda_min,
+                         track.lambda_max, np.random.default_rng(ss_cross), n)
+    return RailIrregularities(track.dx, zv, dzv, ph, dph, float(semi_width))

@@ -1,0 +1,279 @@
+"""Track excitation: spectra, random-phase synthesis, Test Track 3 layout, per-wheel excitation."""
+
+import numpy as np
+import pytest
+from numpy.testing import assert_allclose
+from scipy import signal
+
+from ngt_fullcar.parameters import ParameterError, RunSettings, TrackParams, VehicleParams
+from ngt_fullcar.track import (band_variance, build_excitation, erri_psd, german_psd,
+                               layout, rail_irregularities, random_profile, synthesize)
+from ngt_fullcar.track import geometry as geo
+
+DX = 0.1
+N13 = 130000  # 13 km at 0.1 m
+
+
+def _profile(seed, psd="vertical-high", lmin=3.0, lmax=150.0, n=N13):
+    return synthesize(n, DX, psd, lmin, lmax, np.random.default_rng(seed))[0]
+
+
+# --------------------------------------------------------------------------
+# spectra
+# --------------------------------------------------------------------------
+
+@pytest.mark.parametrize("quality", ["low", "high"])
+def test_erri_vertical_rows_equal_german_spectrum(quality):
+    w = np.geomspace(2 * np.pi / 1000, 2 * np.pi / 0.5, 500)
+    # the ERRI coefficients are the German constants multiplied out and rounded to
+    # 7 significant digits: agreement to 1e-6 relative (measured 2e-7)
+    assert_allclose(erri_psd(f"vertical-{quality}", w), german_psd(quality, w), rtol=1e-6,
+                    err_msg=f"ERRI vertical-{quality} differs from the German spectrum")
+
+
+def test_psd_values_and_units():
+    # S(0) = b0/a0 for the vertical-high row: 7.343623e-7/0.00028855 (exact arithmetic)
+    assert_allclose(erri_psd("vertical-high", 0.0), 7.343623e-7 / 0.00028855, rtol=1e-14,
+                    err_msg="S(0) of vertical-high")
+    # crosslevel is zero at Omega = 0 (b0 = 0) and positive elsewhere
+    assert_allclose(erri_psd("crosslevel-high", [0.0, 1.0]),
+                    [0.0, 1.305533e-6 / (5.535659e-5 + 0.1308172 + 0.8722335 + 1)], rtol=1e-14,
+                    err_msg="crosslevel-high at 0 and 1 rad/m")
+
+
+# --------------------------------------------------------------------------
+# synthesis
+# --------------------------------------------------------------------------
+
+def test_same_seed_bit_identical_and_seeds_differ():
+    a, b, c = _profile(7, n=20000), _profile(7, n=20000), _profile(8, n=20000)
+    assert np.array_equal(a, b), "same seed must give a bit-identical profile"
+    # independent seeds: correlation of two profiles of 2 km is small (|r| < 0.3 is ~4 sigma
+    # for the ~100 effective degrees of freedom of a 3-150 m profile over 2 km)
+    assert abs(np.corrcoef(a, c)[0, 1]) < 0.3, "different seeds must give different profiles"
+
+
+def test_full_period_variance_is_integral_of_one_sided_psd():
+    z = _profile(3)
+    # Parseval on the full period (the profile is periodic in it): exact apart from the
+    # Riemann sum of S over the bins (bin 4.8e-4 rad/m vs a band from 0.042 rad/m):
+    # 1 % covers the half-bin edge effects (measured 0.2 %)
+    assert_allclose(np.var(z), band_variance("vertical-high", 3.0, 150.0), rtol=0.01,
+                    err_msg="variance of the whole profile vs integral of S over [3, 150] m")
+
+
+def test_band_variance_welch_many_seeds():
+    """Variance in octave bands = integral of S over the band (Welch estimate, 8 seeds)."""
+    bands = [(4, 8), (8, 16), (16, 32), (32, 64), (64, 128)]
+    nper = 10240  # 1024 m segments: the band edges 1024/k m fall on Welch bins
+    est = np.zeros((8, len(bands)))
+    for seed in range(8):
+        f, s = signal.welch(_profile(seed), fs=1 / DX, nperseg=nper)
+        for j, (l1, l2) in enumerate(bands):
+            k1, k2 = round(1024 / l2), round(1024 / l1)
+            w = np.ones(k2 - k1 + 1)
+            w[[0, -1]] = 0.5  # trapezoid over the bins of the band
+            est[seed, j] = np.sum(s[k1:k2 + 1] * w) * (f[1] - f[0])
+    target = np.array([band_variance("vertical-high", *b) for b in bands])
+    # one-seed scatter of the Welch band estimate is 1.2-3.4 % (measured); the mean of 8
+    # seeds has a standard error below 1.2 %: 5 % is > 4 standard errors
+    assert_allclose(est.mean(axis=0), target, rtol=0.05,
+                    err_msg=f"band variances {bands} vs integral of S")
+
+
+def test_psd_shape_within_band_and_falls_outside():
+    z = _profile(11)
+    nper = 20480  # 2048 m segments, 11 segments with 50 % overlap
+    f, s = signal.welch(z, fs=1 / DX, nperseg=nper)
+    om, s_om = 2 * np.pi * f, s / (2 * np.pi)  # to Omega [rad/m], m^2/(rad/m)
+    target = erri_psd("vertical-high", om)
+    db = []
+    for l_hi in (150 * 0.95, 75, 37.5, 18.75, 9.4, 4.7):  # octaves, first one kept off the edge
+        m = (om > 2 * np.pi / l_hi) & (om <= 2 * np.pi / max(l_hi / 2, 3.2))
+        db.append(10 * np.log10(s_om[m].mean() / target[m].mean()))
+    # Welch with 11 segments: +-0.5 dB scatter per octave band; the issue allows 1.5 dB
+    assert_allclose(db, 0.0, atol=1.5, err_msg="Welch PSD / target per octave band [dB]")
+    out_long = (om > 2 * np.pi / 600) & (om < 2 * np.pi / 300)
+    out_short = (om > 2 * np.pi / 1.5) & (om < 2 * np.pi / 0.75)
+    for name, m in (("300-600 m", out_long), ("0.75-1.5 m", out_short)):
+        drop = 10 * np.log10(s_om[m].mean() / target[m].mean())
+        # outside the band only window leakage remains (Hann: far below -20 dB)
+        assert drop < -20.0, f"PSD outside the band ({name}) is only {drop:.1f} dB below target"
+
+
+def test_random_profile_grid_and_rails():
+    x = np.arange(0, 2000, 0.1)
+    z = random_profile(x, "vertical-high", 3, 150, seed=5)
+    assert_allclose(z, _profile(5, n=x.size), rtol=0, atol=0,
+                    err_msg="random_profile equals synthesize on the same grid")
+    irr = rail_irregularities(TrackParams(), seed=2, length=5000.0)
+    # z_left - z_right = 2 b phi exactly (to rounding)
+    assert_allclose(irr.left - irr.right, 2 * 0.75 * irr.crosslevel, rtol=0, atol=1e-15,
+                    err_msg="left - right rail = 2 b phi")
+    # vertical and crosslevel are independent: |correlation| small (4 sigma bound)
+    assert abs(np.corrcoef(irr.vertical, irr.crosslevel)[0, 1]) < 0.2
+
+
+def test_slope_is_derivative_of_profile():
+    z, dz = synthesize(20000, DX, "vertical-high", 3, 150, np.random.default_rng(4))
+    fd = np.gradient(z, DX)
+    # central differences of a 3 m wave at 0.1 m are (sin(kh)/kh - 1) = -0.7 % wrong;
+    # compare against the rms slope with 1 % of it as tolerance
+    assert_allclose(fd[1:-1], dz[1:-1], rtol=0, atol=0.01 * np.std(dz) * 3,
+                    err_msg="spectral slope vs finite differences")
+
+
+# --------------------------------------------------------------------------
+# layout
+# --------------------------------------------------------------------------
+
+def test_test_track_3_layout_values():
+    lay = layout("test-track-3")
+    run, veh = RunSettings(), VehicleParams()
+    need = TrackParams().start_x + run.speed * run.duration + veh.carbody_length / 2
+    assert lay.length >= max(12500.0, need), f"layout of {lay.length} m is too short"
+    s_c1, s_c2 = 770 + 1500, 6140 + 1500   # middles of the two curves
+    # exact layout values: tolerance only for rounding
+    assert_allclose(lay.cant([s_c1, s_c2]), [-0.170, 0.170], rtol=1e-12,
+                    err_msg="cant 170 mm in both curves (outer rail raised)")
+    assert_allclose(lay.curvature([s_c1, s_c2]), [1 / 8500, -1 / 8500], rtol=1e-12,
+                    err_msg="R 8500 m")
+    assert_allclose(lay.cant(260 + 255), -0.085, rtol=1e-12, err_msg="linear cant ramp")
+    vc = [900 + 600, 4395 + 600, 6300 + 600, 9795 + 600]
+    assert_allclose(lay.vertical_curvature(vc), np.array([-1, 1, 1, -1]) * 0.01 / 1200,
+                    rtol=1e-12, err_msg="vertical curvature 0.01/1200 in the transitions")
+    assert_allclose(lay.gradient([2100 + 1000, 7500 + 1000]), [-0.01, 0.01], rtol=1e-12,
+                    err_msg="1 % constant slopes")
+    slope_len = [q.length for q in lay.vertical if q.kind.startswith("constant")]
+    assert_allclose(slope_len, [2295.0, 2295.0], rtol=0, err_msg="2295 m constant slopes")
+    assert_allclose(lay.height([0.0, lay.length]), [0.0, 0.0], atol=1e-9,
+                    err_msg="height returns to 0 at the end")
+    # height is the integral of the gradient (C1 profile)
+    s = np.linspace(0, lay.length, 130001)
+    zi = np.concatenate([[0], np.cumsum(0.5 * (lay.gradient(s)[1:] + lay.gradient(s)[:-1])
+                                        * np.diff(s))])
+    assert_allclose(lay.height(s), zi, rtol=0, atol=1e-9, err_msg="height = integral of gradient")
+
+
+def test_straight_layout_is_zero_and_table():
+    lay = layout("straight")
+    s = np.linspace(-100, 20000, 50)
+    for f in (lay.height, lay.cant, lay.curvature, lay.vertical_curvature, lay.gradient):
+        assert_allclose(f(s), 0.0, atol=0, err_msg=f.__name__)
+    rows = layout("test-track-3").table()
+    assert_allclose(sum(r["length_m"] for r in rows), geo.TEST_TRACK_3_LENGTH, rtol=1e-12)
+    assert "curve left R 8500" in layout("test-track-3").format_table()
+
+
+# --------------------------------------------------------------------------
+# excitation
+# --------------------------------------------------------------------------
+
+WX = VehicleParams().wheelset_x
+V = 440 / 3.6
+
+
+@pytest.fixture(scope="module")
+def exc():
+    return build_excitation(TrackParams(), WX, V, 20.0, seed=1)
+
+
+def test_excitation_interface_shapes(exc):
+    zl, zr = exc.heights(np.linspace(0, 20, 11))
+    assert zl.shape == (11, 4) and zr.shape == (11, 4)
+    zl1, _ = exc.heights(3.0)
+    assert zl1.shape == (4,)
+    assert_allclose(exc.x_grid[1] - exc.x_grid[0], 0.1, rtol=1e-9, err_msg="grid spacing dx")
+    assert exc.x_grid[0] <= 100 + min(WX) and exc.x_grid[-1] >= 100 + V * 20 + max(WX)
+    assert_allclose(exc.s(2.0, 1.5), 100 + V * 2 + 1.5, rtol=1e-15, err_msg="s(t, x)")
+    # at a grid node the interpolated heights are the grid values (Hermite nodes; the
+    # node time is rounded, so 1e-12 m)
+    k = 3000
+    tk = (exc.x_grid[k] - 100 - WX[0]) / V
+    assert_allclose(exc.heights(tk)[1][0], exc.z_right_grid[k], rtol=0, atol=1e-12,
+                    err_msg="heights at a grid node = z_right_grid")
+
+
+def test_trailing_wheels_see_delayed_track(exc):
+    t = np.linspace(1.0, 19.0, 777)
+    zl, zr = exc.heights(t)
+    for i in (1, 2, 3):
+        delay = (WX[0] - WX[i]) / V
+        zl0, zr0 = exc.heights(t - delay)
+        # the same track point up to rounding of s (1e-12 m x slope): 1e-12 m absolute
+        assert_allclose(zl[:, i], zl0[:, 0], rtol=0, atol=1e-12, err_msg=f"left rail wheel {i}")
+        assert_allclose(zr[:, i], zr0[:, 0], rtol=0, atol=1e-12, err_msg=f"right rail wheel {i}")
+
+
+def test_rates_are_time_derivative_of_heights(exc):
+    t = np.random.default_rng(0).uniform(1, 19, 400)
+    h = 1e-5  # central difference error h^2/6 z''' ~ 1e-10 m/s here
+    rl, rr = exc.rates(t)
+    zlp, zrp = exc.heights(t + h)
+    zlm, zrm = exc.heights(t - h)
+    fd_l, fd_r = (zlp - zlm) / (2 * h), (zrp - zrm) / (2 * h)
+    ok = np.abs(exc.layout.cant_slope(exc.s(t[:, None] + h, WX))
+                - exc.layout.cant_slope(exc.s(t[:, None] - h, WX))) == 0  # skip cant-ramp kinks
+    # rounding of z (1e-17 m) / h and the h^2 term: 1e-6 m/s against rates of ~0.5 m/s
+    assert_allclose(fd_l[ok], rl[ok], rtol=0, atol=1e-6, err_msg="left rate vs finite difference")
+    assert_allclose(fd_r[ok], rr[ok], rtol=0, atol=1e-6, err_msg="right rate vs finite difference")
+    # grid slopes: rates at the grid points equal speed * dz/ds_grid (Hermite nodes)
+    k = 2000
+    tk = (exc.x_grid[k] - 100 - WX[0]) / V
+    assert_allclose(exc.rates(tk)[0][0], V * exc.dz_left_grid[k], rtol=1e-8,
+                    err_msg="rate at a grid node = v dz/ds")
+
+
+def test_geometry_and_irregularity_switches():
+    t = np.linspace(0, 20, 501)
+    both = build_excitation(TrackParams(), WX, V, 20.0, 1)
+    geo_only = build_excitation(TrackParams(irregularities=False), WX, V, 20.0, 1)
+    irr_only = build_excitation(TrackParams(geometry=False), WX, V, 20.0, 1)
+    none = build_excitation(TrackParams(geometry=False, irregularities=False), WX, V, 20.0, 1)
+    for k in (0, 1):
+        # superposition of two exact parts: rounding only
+        assert_allclose(both.heights(t)[k], geo_only.heights(t)[k] + irr_only.heights(t)[k],
+                        rtol=0, atol=1e-12, err_msg="geometry + irregularities superpose")
+        assert_allclose(none.heights(t)[k], 0.0, atol=0, err_msg="both switched off")
+    # geometry only: rails at the design height -+ cant/2
+    s = both.s(t[:, None], WX)
+    zc, c = both.layout.height(s), both.layout.cant(s)
+    assert_allclose(geo_only.heights(t)[0], zc + c / 2, rtol=0, atol=1e-12, err_msg="left design")
+    assert_allclose(irr_only.design_vertical_acceleration(t, 0.0), 0.0, atol=0)
+
+
+def test_design_vertical_acceleration_in_vertical_curve():
+    exc = build_excitation(TrackParams(start_x=1000.0), WX, V, 5.0, 1)
+    a = exc.design_vertical_acceleration(np.array([0.5, 1.0]), 0.0)  # s = 1061 m, 1122 m (crest)
+    assert_allclose(a, -V ** 2 * 0.01 / 1200, rtol=1e-12, err_msg="v^2 kappa_v on the crest")
+
+
+def test_same_track_for_every_case():
+    a = build_excitation(TrackParams(), WX, V, 100.0, 3)
+    b = build_excitation(TrackParams(), WX, 300 / 3.6, 30.0, 3)
+    n = b.x_grid.size
+    assert np.array_equal(a.x_grid[:n], b.x_grid)
+    assert np.array_equal(a.z_left_grid[:n], b.z_left_grid), "speed/duration change the track"
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    (dict(speed=0.0), "speed"), (dict(speed=-1.0), "speed"), (dict(duration=0.0), "duration"),
+    (dict(seed=-1), "seed"), (dict(wheel_x=[]), "wheel_x")])
+def test_excitation_bad_input_names_parameter(kwargs, name):
+    args = dict(track=TrackParams(), wheel_x=WX, speed=V, duration=10.0, seed=1)
+    args.update(kwargs)
+    with pytest.raises(ParameterError, match=name):
+        build_excitation(**args)
+
+
+def test_track_bad_input_names_parameter(exc):
+    with pytest.raises(ParameterError, match="lambda_min"):
+        TrackParams(lambda_min=150.0, lambda_max=3.0)
+    with pytest.raises(ParameterError, match="lambda_min"):
+        synthesize(100, 0.1, "vertical-high", 150.0, 3.0, np.random.default_rng(0))
+    with pytest.raises(ParameterError, match="psd.*vertical-high"):
+        erri_psd("vertical-hihg", 1.0)
+    with pytest.raises(ParameterError, match="psd_vertical"):
+        TrackParams(psd_vertical="nope")
+    with pytest.raises(ParameterError, match="t = "):
+        exc.heights(500.0)
