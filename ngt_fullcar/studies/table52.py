@@ -88,6 +88,8 @@ def analyse(tasks: list[Task], results, modes: list[str], report_seed: int) -> d
                    "position": TABLE_POSITION,
                    "rms_acc_z_m_s2": s["rms_acc_z_m_s2"][TABLE_POSITION],
                    "rms_acc_z_dyn_m_s2": s["rms_acc_z_dyn_m_s2"][TABLE_POSITION],
+                   "rms_acc_z_qs_m_s2": s["rms_acc_z_qs_m_s2"][TABLE_POSITION],
+                   "rms_acc_z_body_m_s2": s["rms_acc_z_body_m_s2"][TABLE_POSITION],
                    "wz": s["wz"][TABLE_POSITION],
                    "n_mv_vertical": s["n_mv_vertical"][TABLE_POSITION],
                    "reduction_pct": None if case == "baseline" else reduction(
@@ -181,15 +183,19 @@ def write_tables(out: Path, analysis: dict, meta: dict) -> None:
           f"- table row: seed {meta['report_seed']}; statistics over seeds {analysis['seeds']} "
           f"(common random numbers: every case of a seed sees the same track)",
           f"- position: car-body floor at the {TABLE_POSITION} (all three below); "
-          "'dyn' is the acceleration minus the quasi-static part of the design geometry",
+          "'dyn' is the acceleration minus the quasi-static part of the design geometry "
+          "(v^2 times its vertical curvature); 'body' is what a floor accelerometer reads "
+          "(car-body frame: rolled with the cant, with the design centripetal acceleration "
+          "in curves), less 1 g",
           "",
-          "| case | FDA | rms acc z [m/s^2] | study | diff | rms dyn [m/s^2] | Wz | study | diff "
-          "| reduction [%] | study | diff [pp] | N_MV (z only) |",
-          "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+          "| case | FDA | rms acc z [m/s^2] | study | diff | rms dyn [m/s^2] | rms body [m/s^2] "
+          "| Wz | study | diff | reduction [%] | study | diff [pp] | N_MV (z only) |",
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         md.append(f"| {r['case']} | {r['fda']} | {_fmt(r['rms_acc_z_m_s2'])} | "
                   f"{_fmt(r['study_rms_acc_z_m_s2'])} | {_fmt(r['diff_rms_acc_z_m_s2'])} | "
-                  f"{_fmt(r['rms_acc_z_dyn_m_s2'])} | {_fmt(r['wz'], 2)} | {_fmt(r['study_wz'], 2)} | "
+                  f"{_fmt(r['rms_acc_z_dyn_m_s2'])} | {_fmt(r['rms_acc_z_body_m_s2'])} | "
+                  f"{_fmt(r['wz'], 2)} | {_fmt(r['study_wz'], 2)} | "
                   f"{_fmt(r['diff_wz'], 2)} | {_fmt(r['reduction_pct'], 2)} | "
                   f"{_fmt(r['study_reduction_pct'], 2)} | {_fmt(r['diff_reduction_pp'], 2)} | "
                   f"{_fmt(r['n_mv_vertical'], 2)} |")
