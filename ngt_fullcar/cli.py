@@ -34,8 +34,15 @@ class UserError(Exception):
     """A problem with the user's input that is reported as one line (exit 2)."""
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors: ``ngt-fullcar run: error: ...`` and exit 2."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="ngt-fullcar",
         description="High-speed railway car with Fluid Dynamic Absorbers (FDA): Exudyn full-car "
                     "model on Test Track 3, FDA as native element or FMU, ride comfort (Sperling "

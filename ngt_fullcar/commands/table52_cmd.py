@@ -9,7 +9,9 @@ from .run_cmd import add_run_options, params_from_args
 HELP = """\
 Run the baseline and the five FDA designs of Table 5.1 on Test Track 3 (440 km/h,
 100 s), with the FDA native and as FMU, for N irregularity seeds (common random
-numbers: every case of a seed sees the same track). Writes results/table_5_2.md,
+numbers: every case of a seed sees the same track). The first seed gives the
+table row and runs every --modes entry; the further seeds give the mean and the
+95 % confidence interval of each reduction and run --mc-modes (default native). Writes results/table_5_2.md,
 .csv, .json and the comfort report results/report/index.html.
 
 Runs are cached by a hash of (parameters, settings, code version) under --cache;
@@ -30,6 +32,9 @@ def register(sub) -> None:
     p.add_argument("--first-seed", type=int, default=1, help="seed of the table row (default 1)")
     p.add_argument("--modes", default="native,fmu",
                    help="FDA implementations, comma separated: native, fmu (default both)")
+    p.add_argument("--mc-modes", default="native",
+                   help="FDA implementations for the seeds after the first (default native; "
+                        "'all' runs every --modes entry for every seed)")
     p.add_argument("--jobs", type=int, default=None, help="worker processes (default: all cores)")
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="Dask scheduler address; needs pip install 'ngt_fullcar[dask]'")
@@ -51,7 +56,9 @@ def main(args) -> int:
     an = run_table52(args.out, seeds=args.seeds, speed_kmh=params.run.speed * 3.6,
                      duration_s=params.run.duration, modes=modes, jobs=args.jobs,
                      scheduler=args.scheduler, cache_dir=args.cache, params=params,
-                     fmu_path=args.fmu, report=not args.no_report)
+                     fmu_path=args.fmu, report=not args.no_report,
+                     mc_modes=None if args.mc_modes == "all" else
+                     tuple(m.strip() for m in args.mc_modes.split(",") if m.strip()))
     for r in an["rows"]:
         st = an["stats"].get(f"{r['case']}/{r['fda']}", {})
         red = "" if r["reduction_pct"] is None else (

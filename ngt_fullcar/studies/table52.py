@@ -49,14 +49,16 @@ def mean_ci(x) -> tuple[float, float, float]:
 
 
 def build_tasks(params: ModelParams, seeds: list[int], modes: list[str],
-                fmu_path: str | None, report_seed: int) -> list[Task]:
+                fmu_path: str | None, report_seed: int,
+                mc_modes: list[str] | None = None) -> list[Task]:
+    """The table seed runs every mode; the other seeds run ``mc_modes`` (default all)."""
     tasks = []
     for seed in seeds:
         p = ModelParams.from_dict({"run": {"seed": seed}}, params)
         keep = seed == report_seed
         tasks.append(Task("baseline", "none", p, keep_series=keep, tag={"seed": seed}))
         for case in CASES[1:]:
-            for mode in modes:
+            for mode in (modes if keep or mc_modes is None else mc_modes):
                 tasks.append(Task(case, mode, p, None, fmu_path if mode == "fmu" else None,
                                   keep_series=keep, tag={"seed": seed}))
     return tasks
@@ -208,12 +210,12 @@ def write_tables(out: Path, analysis: dict, meta: dict) -> None:
             _fmt(r[f"rms_acc_z_dyn_{p}_m_s2"]) for p in POSITIONS) + " | " + " | ".join(
             _fmt(r[f"wz_{p}"], 2) for p in POSITIONS) + " |")
     md += ["", f"## Monte-Carlo statistics over {len(analysis['seeds'])} seeds", "",
-           "| case | FDA | mean rms [m/s^2] | mean Wz | reduction mean [%] | 95 % CI [%] | "
-           "dyn reduction mean [%] | significant (CI > 0) |", "|---|---|---|---|---|---|---|---|"]
+           "| case | FDA | seeds | mean rms [m/s^2] | mean Wz | reduction mean [%] | 95 % CI [%] | "
+           "dyn reduction mean [%] | significant (CI > 0) |", "|---|---|---|---|---|---|---|---|---|"]
     for key, st in stats.items():
         case, mode = key.split("/")
         ci = st.get("reduction_ci95_pct")
-        md.append(f"| {case} | {mode} | {_fmt(st['rms_mean'])} | {_fmt(st['wz_mean'], 2)} | "
+        md.append(f"| {case} | {mode} | {st['n_seeds']} | {_fmt(st['rms_mean'])} | {_fmt(st['wz_mean'], 2)} | "
                   f"{_fmt(st.get('reduction_mean_pct'), 2)} | "
                   f"{'-' if ci is None else '+-' + _fmt(ci, 2)} | "
                   f"{_fmt(st.get('reduction_dyn_mean_pct'), 2)} | "
@@ -231,8 +233,14 @@ def run_table52(out: str | Path = "results", seeds: int = 10, speed_kmh: float =
                 duration_s: float = 100.0, modes: tuple[str, ...] = ("native", "fmu"),
                 jobs: int | None = None, scheduler=None, cache_dir: str | Path = ".ngt_cache/runs",
                 params: ModelParams | None = None, fmu_path: str | None = None,
-                report: bool = True, progress: bool = True) -> dict:
-    """Run the study and write the tables and the report. Returns the analysis."""
+                report: bool = True, progress: bool = True,
+                mc_modes: tuple[str, ...] | None = ("native",)) -> dict:
+    """Run the study and write the tables and the report. Returns the analysis.
+
+    The table seed runs every mode in ``modes``; the further Monte-Carlo seeds run
+    ``mc_modes`` only (default native: the FMU agrees with it to about 1e-4, see
+    results/fmu_vs_native.md, and would double the cost); None runs all modes.
+    """
     from ..simulate import software_versions
     if seeds < 1:
         raise ParameterError(f"seeds = {seeds} is not allowed: must be >= 1")
@@ -247,7 +255,8 @@ def run_table52(out: str | Path = "results", seeds: int = 10, speed_kmh: float =
     if "fmu" in modes and fmu_path is None:
         from ..fmu_build import fmu_path as built_fmu
         fmu_path = str(built_fmu())
-    tasks = build_tasks(params, seed_list, list(modes), fmu_path, report_seed)
+    mc = None if mc_modes is None else [m for m in mc_modes if m in modes] or list(modes[:1])
+    tasks = build_tasks(params, seed_list, list(modes), fmu_path, report_seed, mc)
     cache = Cache(cache_dir)
     results = run_tasks(tasks, cache, jobs=jobs, scheduler=scheduler, progress=progress)
     analysis = analyse(tasks, results, list(modes), report_seed)
@@ -256,7 +265,8 @@ def run_table52(out: str | Path = "results", seeds: int = 10, speed_kmh: float =
             "eval_fraction": params.run.eval_fraction, "step_s": params.solver.step,
             "psd_vertical": tr.psd_vertical, "psd_crosslevel": tr.psd_crosslevel,
             "lambda_min_m": tr.lambda_min, "lambda_max_m": tr.lambda_max, "layout": tr.layout,
-            "report_seed": report_seed, "modes": list(modes), "software": software_versions(),
+            "report_seed": report_seed, "modes": list(modes),
+            "mc_modes": list(modes) if mc is None else mc, "software": software_versions(),
             "params": params.to_dict()}
     out = Path(out)
     write_tables(out, analysis, meta)
