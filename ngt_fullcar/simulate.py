@@ -238,7 +238,7 @@ def run_case(case: str | int = "baseline", fda_mode: str = "native",
     coupling = None
     if fda_mode == "fmu":
         from .model.fda_fmu_coupling import FmuCoupling
-        coupling = FmuCoupling(model, fda, fmu_path, h)
+        coupling = FmuCoupling.for_full_car(model, fda, fmu_path, h)
 
     state = {"k_done": 0}
 
@@ -285,7 +285,7 @@ def run_case(case: str | int = "baseline", fda_mode: str = "native",
         raise SimulationError("solver did not succeed")
     solve_wall = time.perf_counter() - wall0
 
-    series = collect_series(model, exc, fda_mode)
+    series = collect_series(model, exc, fda_mode, coupling)
     _check_finite(series)
     summary = summarize(series, params, case, fda_mode, fda, solve_wall, fade)
     summary["settings_hash"] = settings_hash(case, fda_mode, params, fda,
@@ -316,7 +316,7 @@ def _check_finite(series: dict) -> None:
             raise SimulationError(f"non-finite values in {k} from t = {t:.4f} s")
 
 
-def collect_series(model, exc, fda_mode: str) -> dict:
+def collect_series(model, exc, fda_mode: str, coupling=None) -> dict:
     """Sensor data as named arrays over the output times (SI units)."""
     b = model.builder
     acc = {p: b.stored(f"acc_{p}") for p in POSITIONS}
@@ -357,7 +357,7 @@ def collect_series(model, exc, fda_mode: str) -> dict:
         # force of the plunger spring on the bogie frame (marker 0 of the spring), + up
         s["fda_plunger_force"] = np.stack([b.stored(f"fda{k}_spring_force")[:, 3] for k in range(4)], 1)
     elif fda_mode == "fmu":
-        s.update(model.fmu_series())
+        s.update(coupling.series(t))
     return s
 
 

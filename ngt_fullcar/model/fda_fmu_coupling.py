@@ -67,74 +67,105 @@ def _load_function(var: str):
     return uf
 
 
-def add_fmu_loads(model) -> list[tuple[str, str]]:
-    """Vertical point loads at the four car-body and bogie-frame attachment points.
+def add_fmu_loads(builder, marker_pairs) -> list[tuple[str, str]]:
+    """Vertical point loads at the car-body and bogie-side attachment points.
 
-    Each load reads its value from an Exudyn symbolic variable, which the coupling
-    sets once per step. Returns the variable names (car, bogie) per FDA.
+    ``marker_pairs`` lists (car marker, bogie marker) per FDA. Each load reads its
+    value from an Exudyn symbolic variable, which the coupling sets once per step.
+    Returns the variable names (car, bogie) per FDA.
     """
-    b = model.builder
     prefix = unique_prefix("fmu")
     names = []
-    for k, pt in enumerate(model.fda_points):
+    for k, markers in enumerate(marker_pairs):
         pair = []
-        for side, marker in (("car", pt["car_marker"]), ("bogie", pt["bogie_marker"])):
+        for side, marker in zip(("car", "bogie"), markers):
             var = f"{prefix}{side}{k}"
             ESYM.variables.Add(var, 0.0)
-
-            func = CreateSymbolicUserFunction(b.mbs, _load_function(var), "loadVectorUserFunction",
-                                              itemTypeName="LoadForceVector")
-            b.keep_alive.append(func)
-            b.mbs.AddLoad(LoadForceVector(markerNumber=marker, loadVector=[0, 0, 0],
-                                          loadVectorUserFunction=func))
+            func = CreateSymbolicUserFunction(builder.mbs, _load_function(var),
+                                              "loadVectorUserFunction", itemTypeName="LoadForceVector")
+            builder.keep_alive.append(func)
+            builder.mbs.AddLoad(LoadForceVector(markerNumber=marker, loadVector=[0, 0, 0],
+                                                loadVectorUserFunction=func))
             pair.append(var)
         names.append(tuple(pair))
     return names
 
 
-class FmuCoupling:
-    """Drives one FMU instance per FDA from the Exudyn pre-step function."""
+class AttachmentPoint:
+    """Where an FDA end sits: a rigid Tait-Bryan node and a local (x, y), or a 1-D node."""
 
-    def __init__(self, model, fda: FDAParams, fmu_path: str | Path | None, step: float):
+    __slots__ = ("node", "px", "py", "rigid", "index")
+
+    def __init__(self, node: int, px: float | None = None, py: float | None = None):
+        self.node, self.px, self.py = node, px, py
+        self.rigid = px is not None
+        self.index = -1
+
+    def read(self, q, qd, qdd):
+        i = self.index
+        if self.rigid:
+            return point_kinematics(q[i:i + 6], qd[i:i + 6], qdd[i:i + 6], self.px, self.py)
+        return q[i], qd[i], qdd[i]
+
+
+class FmuCoupling:
+    """Drives one FMU instance per FDA from the Exudyn pre-step function.
+
+    Parameters
+    ----------
+    mbs : Exudyn MainSystem
+    points : list of (AttachmentPoint, AttachmentPoint)
+        Car-side and bogie-side point of each FDA.
+    var_names : list of (str, str)
+        The load variables of :func:`add_fmu_loads`, in the same order.
+    fda : FDAParams
+    fmu_path : path or None (ours)
+    step : float
+        Exudyn step = communication step [s].
+    """
+
+    def __init__(self, mbs, points, var_names, fda: FDAParams, fmu_path: str | Path | None,
+                 step: float):
         from .fda_fmu import FDAFmuBank
-        self.model = model
+        self.mbs = mbs
+        self.points = list(points)
         self.h = step
         self.fda = fda
-        self.bank = FDAFmuBank(fmu_path, [fda] * len(model.fda_points))
+        self.n = len(self.points)
+        self.bank = FDAFmuBank(fmu_path, [fda] * self.n)
         self.fmu_path = self.bank.fmu_path
-        self.n = len(model.fda_points)
         self.inputs = np.zeros((self.n, 5))
         self.rates = np.zeros((self.n, 2))     # [d a_c/dt, d v_b/dt]
         self._a_prev = None
-        self.var_names = model.fmu_vars
+        self.var_names = var_names
         self._out_t, self._out = [], []
-        model.fmu_series = self.series
-        self._idx = None
 
-    def _indices(self):
-        mbs = self.model.mbs
+    @classmethod
+    def for_full_car(cls, model, fda: FDAParams, fmu_path, step: float) -> "FmuCoupling":
+        """The four FDAs of a full car built with ``fda_mode="fmu"``."""
         pts = []
-        for pt in self.model.fda_points:
-            car_i = mbs.GetNodeODE2Index(self.model.nodes["carbody"])
-            bog_i = mbs.GetNodeODE2Index(self.model.nodes[f"bogie{pt['bogie']}"])
-            pts.append((car_i, pt["car_local"][0], pt["car_local"][1],
-                        bog_i, pt["bogie_local"][0], pt["bogie_local"][1]))
-        return pts
+        for pt in model.fda_points:
+            pts.append((AttachmentPoint(model.nodes["carbody"], pt["car_local"][0], pt["car_local"][1]),
+                        AttachmentPoint(model.nodes[f"bogie{pt['bogie']}"], pt["bogie_local"][0],
+                                        pt["bogie_local"][1])))
+        return cls(model.mbs, pts, model.fmu_vars, fda, fmu_path, step)
 
     def _read_inputs(self) -> np.ndarray:
-        sd = self.model.mbs.systemData
+        sd = self.mbs.systemData
         q, qd, qdd = sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt()
         u = self.inputs
-        for k, (ci, cx, cy, bi, bx, by) in enumerate(self._idx):
-            zc, vc, ac = point_kinematics(q[ci:ci + 6], qd[ci:ci + 6], qdd[ci:ci + 6], cx, cy)
-            zb, vb, ab = point_kinematics(q[bi:bi + 6], qd[bi:bi + 6], qdd[bi:bi + 6], bx, by)
+        for k, (car, bogie) in enumerate(self.points):
+            zc, vc, ac = car.read(q, qd, qdd)
+            zb, vb, ab = bogie.read(q, qd, qdd)
             u[k, 0], u[k, 1], u[k, 2], u[k, 3], u[k, 4] = zc, vc, ac, zb, vb
             self.rates[k, 1] = ab
         return u
 
     def initialize(self) -> None:
         """Call after ``mbs.Assemble()``: instantiate with the initial state."""
-        self._idx = self._indices()
+        for pair in self.points:
+            for p in pair:
+                p.index = self.mbs.GetNodeODE2Index(p.node)
         y = self.bank.initialize(0.0, self._read_inputs())
         self._apply(0.0, y)
 
@@ -156,18 +187,18 @@ class FmuCoupling:
         y = self.bank.step(t0, self.h, u, self.rates)
         self._apply(t_next, y)
 
-    def series(self) -> dict:
-        """FDA outputs on the Exudyn output grid (nearest communication point)."""
+    def series(self, t_out: np.ndarray) -> dict:
+        """FDA outputs at the output times ``t_out`` (nearest communication point)."""
         t = np.asarray(self._out_t)
         y = np.asarray(self._out)
-        st = self.model.builder.stored("acc_centre")[:, 0]
-        idx = np.clip(np.searchsorted(t, st - 1e-12), 0, len(t) - 1)
+        idx = np.clip(np.searchsorted(t, np.asarray(t_out) - 1e-12), 0, len(t) - 1)
         y = y[idx]
         return {"fda_s_rel": y[:, :, 3], "fda_plunger_force": y[:, :, 1],
                 "fda_car_force": y[:, :, 0], "fda_dp": y[:, :, 4]}
 
     def describe(self) -> dict:
-        return {"path": str(self.fmu_path), "instances": self.n, "scheme": "explicit, one doStep per Exudyn step, linear input extrapolation",
+        return {"path": str(self.fmu_path), "instances": self.n,
+                "scheme": "explicit, one doStep per Exudyn step, linear input extrapolation",
                 "communication_step_s": self.h}
 
     def close(self) -> None:

@@ -87,7 +87,6 @@ class FullCarModel:
     fdas: list = field(default_factory=list)
     loads: StaticLoads | None = None
     fmu_vars: list = field(default_factory=list)    # per FDA: (car load, bogie load) variables
-    fmu_series: object = None                      # set by the FMU coupling
 
     @property
     def mbs(self):
@@ -238,7 +237,8 @@ def build_full_car(params: ModelParams, fda: FDAParams | None = None, fda_mode: 
 
     if fda_mode == "fmu":
         from .fda_fmu_coupling import add_fmu_loads
-        model.fmu_vars = add_fmu_loads(model)
+        model.fmu_vars = add_fmu_loads(b, [(pt["car_marker"], pt["bogie_marker"])
+                                           for pt in model.fda_points])
 
     # car-body sensors --------------------------------------------------------------
     zf = v.floor_height
