@@ -1,0 +1,381 @@
+"""Quarter cars in Exudyn, with and without a native FDA.
+
+Two families (REFERENCE.md section 3):
+
+* **road car** (Table 3.1, the study's section 3.4): car body ``m_c`` on the
+  suspension ``k_c``/``c_c`` on the wheel ``m_w``, on the tyre spring ``k_w`` to
+  the road profile. An FDA sits parallel to the suspension: frame on the car body,
+  plunger spring ``k_pi`` to the wheel (Eq. 2.44, corrected).
+* **rail quarter car** (Manchester benchmark 1, Table 4.3; NGT, Table 4.10): car
+  body ``m_c`` on the secondary suspension ``k_s``/``c_s`` on the bogie (frame)
+  ``m_b``, on the primary ``k_p``/``c_p`` on the wheelset ``m_w``, on the moving
+  track model B as the study's Dymola quarter car used it: rail + sleeper
+  (690 + 2 x 20 kg) on the sleeper support (2 x 1.15e8 N/m, 2 x 1.7e6 N s/m) on
+  the ballast (2 x 15000 kg) on the ballast support (2 x 5.6e9 N/m, 2 x 2e6 N s/m)
+  to ground. An FDA sits parallel to the secondary suspension: frame on the car
+  body, plunger spring to the bogie (Eq. 2.48, corrected).
+
+The rail irregularity ``u`` [m] (positive up) is a displacement between wheel
+and rail:
+
+* ``contact="rigid"`` (default; the study's Dymola model, Fig. 4.7b, and the
+  default of :func:`ngt_fullcar.linear.rail_quarter_car_track`): a coordinate
+  constraint z_w = z_rail + u. The wheel-rail force is its constraint force.
+* ``contact="spring"``: a linear contact spring 2 k_contact per wheelset (k_contact
+  per wheel from :class:`ngt_fullcar.parameters.ContactParams`, 1.51e9 N/m), force
+  on the wheel 2 k_contact (z_rail + u - z_w) (+ damping), as in the full car and in
+  ``rail_quarter_car_track(..., k_contact=...)``.
+
+The road profile enters the tyre spring the same way (force k_w (u - z_w) on the
+wheel, ground fixed), as in :func:`ngt_fullcar.linear.road_quarter_car`. The
+study's road "spring-damper" under the tyre (Fig. 3.4, 2.5e6 N/m, 5e3 N s/m) is
+not modelled: it would need a massless node; in series with the 200 kN/m tyre it
+changes the tyre rate by 7 %.
+
+Every body is a 1-D mass along global z (``Builder.vertical_mass``); every force
+element is a vertical Cartesian spring-damper. Gravity acts on the bodies; every
+spring carries its static load in the reference configuration (preloads), so a
+model without excitation stays at rest. Gravity on the FDA fluid and plunger is
+neglected, as in the study (the plunger spring is relaxed at rest).
+
+A run feeds the sampled input into an Exudyn symbolic variable once per step from
+a pre-step function (:func:`simulate`); the symbolic contact law (constraint
+offset or spring force) reads it in C++. ``symbolic=False`` uses Python callbacks
+(slower; for debugging and comparison).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
+from exudyn.itemInterface import MarkerNodeCoordinate, ObjectConnectorCoordinate
+
+from .. import linear
+from ..fda import FDAParams, preset
+from ..parameters import G_ACC, ContactParams, ParameterError, TrackModelParams, check_choice
+from ._exu import ESYM, OVT, Builder, simulation_settings, unique_prefix
+from .fda_native import NativeFDA, add_native_fda
+
+CARS = ("road", "mb1", "ngt")
+CONTACTS = ("rigid", "spring")
+#: the study's FDA for each quarter car (fda.PRESETS)
+DEFAULT_FDA = {"road": "road-car", "mb1": "mb1-alpha50", "ngt": "ngt-quarter"}
+
+# reference heights of the body centres [m]; only differences matter (all vertical)
+Z_ROAD = {"carbody": 0.80, "wheel": 0.30, "ground": 0.0}
+Z_RAIL = {"carbody": 2.00, "bogie": 0.70, "wheel": 0.46, "sleeper": -0.10,
+          "ballast": -0.40, "ground": -0.70}
+
+
+def car_data(car: str):
+    """The parameter set of a quarter car: ``road`` (Table 3.1), ``mb1`` (Table 4.3), ``ngt`` (Table 4.10)."""
+    check_choice("car", car, CARS)
+    return {"road": linear.road_car, "mb1": linear.manchester_benchmark_1_quarter,
+            "ngt": linear.ngt_quarter_car}[car]()
+
+
+def resolve_fda(car: str, fda: str | FDAParams | None) -> FDAParams | None:
+    """None/"none" -> no FDA; "default" -> the study's FDA of that car; a preset name; or FDAParams."""
+    check_choice("car", car, CARS)
+    if fda is None or isinstance(fda, FDAParams):
+        return fda
+    name = str(fda).strip().lower()
+    if name == "none":
+        return None
+    if name == "default":
+        name = DEFAULT_FDA[car]
+    return preset(name)
+
+
+@dataclass
+class QuarterCarModel:
+    """A built quarter car: the Exudyn system and what a run needs to drive and read it."""
+
+    builder: Builder
+    car: str
+    data: object                      # linear.RoadQuarterCar or linear.RailQuarterCar
+    fda: FDAParams | None
+    contact: str
+    var_name: str                     # symbolic variable: the input u [m]
+    rate_name: str | None             # its rate u' [m/s] (contact damping only)
+    symbolic: bool
+    nodes: dict = field(default_factory=dict)
+    bodies: dict = field(default_factory=dict)
+    contact_item: int = -1
+    native: NativeFDA | None = None
+    #: static wheel-rail (tyre) force [N]: the weight of the vehicle part above the contact
+    static_contact_force: float = 0.0
+    #: body name -> initial global position of its centre
+    positions: dict = field(default_factory=dict)
+    #: track model B data (rail cars)
+    track: TrackModelParams | None = None
+    #: contact stiffness [N/m] and damping [N s/m] per wheel (contact="spring")
+    k_contact: float = 0.0
+    c_contact: float = 0.0
+
+    @property
+    def mbs(self):
+        return self.builder.mbs
+
+    @property
+    def sc(self):
+        return self.builder.sc
+
+    def set_input(self, u: float, du: float = 0.0) -> None:
+        """Write the input (and its rate) into the variables the contact law reads."""
+        ESYM.variables.Set(self.var_name, u)
+        if not self.symbolic:
+            self.mbs.variables[self.var_name] = u
+        if self.rate_name is not None:
+            ESYM.variables.Set(self.rate_name, du)
+            if not self.symbolic:
+                self.mbs.variables[self.rate_name] = du
+
+    def ode2_index(self, body: str) -> int:
+        """ODE2 index of a body's vertical coordinate (after Assemble)."""
+        if body == "plunger":
+            return self.mbs.GetNodeODE2Index(self.native.plunger_node)
+        return self.mbs.GetNodeODE2Index(self.nodes[body])
+
+
+def linear_reference(model: QuarterCarModel, c_fda: float = 0.0) -> linear.LinearSystem:
+    """The independent linear model of the same quarter car (:mod:`ngt_fullcar.linear`)."""
+    if model.car == "road":
+        return linear.road_quarter_car(model.data, model.fda, c_fda=c_fda)
+    if model.contact == "rigid":
+        return linear.rail_quarter_car_track(model.data, model.fda, track=model.track, c_fda=c_fda)
+    return linear.rail_quarter_car_track(model.data, model.fda, track=model.track,
+                                         k_contact=model.k_contact, c_contact=model.c_contact,
+                                         c_fda=c_fda)
+
+
+def _input_law(b: Builder, var: str, rate_var: str | None, symbolic: bool, kind: str):
+    """User function of the contact: constraint offset (rigid) or spring force (spring).
+
+    Spring: marker 0 is the rail (or ground) point, marker 1 the wheel; Exudyn passes
+    ``displacement`` = p1 - p0 - offset, so a rail raised by u compresses the spring
+    by u: f = k (d - u) + c (d' - u'). Rigid: q_wheel - q_rail = u.
+    """
+    if kind == "rigid":
+        if symbolic:
+            def uf(mbs, t, itemNumber, lOffset):
+                return ESYM.variables.Get(var)
+            func = CreateSymbolicUserFunction(b.mbs, uf, "offsetUserFunction",
+                                              itemTypeName="ObjectConnectorCoordinate")
+            b.keep_alive.append(func)
+            return func
+
+        def uf_py(mbs, t, itemNumber, lOffset):
+            return mbs.variables[var]
+        return uf_py
+
+    if symbolic:
+        def uf(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+            fz = stiffness[2] * (displacement[2] - ESYM.variables.Get(var))
+            if rate_var is not None:
+                fz = fz + damping[2] * (velocity[2] - ESYM.variables.Get(rate_var))
+            return [0, 0, fz]
+        func = CreateSymbolicUserFunction(b.mbs, uf, "springForceUserFunction",
+                                          itemTypeName="ObjectConnectorCartesianSpringDamper")
+        b.keep_alive.append(func)
+        return func
+
+    def uf_py(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+        fz = stiffness[2] * (displacement[2] - mbs.variables[var])
+        if rate_var is not None:
+            fz += damping[2] * (velocity[2] - mbs.variables[rate_var])
+        return [0.0, 0.0, fz]
+    return uf_py
+
+
+def build_quarter_car(car: str = "ngt", fda: str | FDAParams | None = None, *,
+                      contact: str = "rigid", k_contact: float | None = None,
+                      c_contact: float = 0.0, track: TrackModelParams | None = None,
+                      symbolic: bool = True, gravity: bool = True) -> QuarterCarModel:
+    """Build a quarter car.
+
+    Parameters
+    ----------
+    car : {"road", "mb1", "ngt"}
+        Table 3.1, Table 4.3 or Table 4.10.
+    fda : None, "none", "default", a preset name (:data:`ngt_fullcar.fda.PRESETS`) or FDAParams
+        The FDA parallel to the (secondary) suspension; "default" is the study's
+        FDA of that car (road-car, mb1-alpha50, ngt-quarter).
+    contact : {"rigid", "spring"}
+        Rail cars only: how the irregularity enters between wheel and rail (see the
+        module docstring). The road car always uses the tyre spring.
+    k_contact, c_contact : float
+        Contact stiffness [N/m] and damping [N s/m] per wheel for ``contact="spring"``
+        (default ContactParams().k_contact, 0); the wheelset has two wheels.
+    track : TrackModelParams, optional
+        Track model B data (default Table 4.4).
+    symbolic : bool
+        Symbolic (C++) user functions, else Python callbacks.
+    gravity : bool
+        Gravity on the bodies, with the static preloads (False: no loads, no preloads).
+    """
+    check_choice("car", car, CARS)
+    check_choice("contact", contact, CONTACTS)
+    fda_p = resolve_fda(car, fda)
+    data = car_data(car)
+    g = G_ACC if gravity else 0.0
+    b = Builder()
+    prefix = unique_prefix("qc")
+    var = prefix + "u"
+    rate_var = prefix + "du" if (car != "road" and contact == "spring" and c_contact > 0) else None
+    for name in (var, rate_var):
+        if name is not None:
+            ESYM.variables.Add(name, 0.0)
+            b.mbs.variables[name] = 0.0
+    model = QuarterCarModel(b, car, data, fda_p, contact if car != "road" else "spring",
+                            var, rate_var, symbolic)
+    model.track = track or TrackModelParams()
+    model.k_contact = ContactParams().k_contact if k_contact is None else float(k_contact)
+    model.c_contact = float(c_contact)
+    if model.k_contact <= 0:
+        raise ParameterError(f"k_contact = {k_contact!r} is not allowed: must be > 0 N/m")
+    if model.c_contact < 0:
+        raise ParameterError(f"c_contact = {c_contact!r} is not allowed: must be >= 0 N s/m")
+
+    def body(name, mass, z):
+        obj, node = b.vertical_mass(mass, [0.0, 0.0, z], gravity=gravity)
+        model.bodies[name], model.nodes[name] = obj, node
+        model.positions[name] = [0.0, 0.0, z]
+        b.sensor_node(f"{name}_z", node, OVT.Coordinates)
+        return obj
+
+    if car == "road":
+        zz = Z_ROAD
+        car_b = body("carbody", data.m_c, zz["carbody"])
+        wheel = body("wheel", data.m_w, zz["wheel"])
+        b.vertical_spring(b.point(wheel, [0, 0, 0]), b.point(car_b, [0, 0, 0]), data.k_c,
+                          data.c_c, data.m_c * g, zz["carbody"] - zz["wheel"])
+        uf = _input_law(b, var, None, symbolic, "spring")
+        model.contact_item = b.vertical_spring(
+            b.ground_point([0, 0, zz["ground"]]), b.point(wheel, [0, 0, 0]), data.k_w, 0.0,
+            (data.m_c + data.m_w) * g, zz["wheel"] - zz["ground"], user_function=uf)
+        model.static_contact_force = (data.m_c + data.m_w) * g
+        lower, lower_name = wheel, "wheel"
+    else:
+        zz, tm = Z_RAIL, model.track
+        car_b = body("carbody", data.m_c, zz["carbody"])
+        bogie = body("bogie", data.m_b, zz["bogie"])
+        wheel = body("wheel", data.m_w, zz["wheel"])
+        m_s = tm.m_sleeper + 2 * tm.m_rail
+        sleeper = body("sleeper", m_s, zz["sleeper"])
+        ballast = body("ballast", 2 * tm.m_ballast, zz["ballast"])
+        w_c = data.m_c * g
+        w_b = w_c + data.m_b * g
+        w_w = w_b + data.m_w * g
+        b.vertical_spring(b.point(bogie, [0, 0, 0]), b.point(car_b, [0, 0, 0]), data.k_s,
+                          data.c_s, w_c, zz["carbody"] - zz["bogie"])
+        b.vertical_spring(b.point(wheel, [0, 0, 0]), b.point(bogie, [0, 0, 0]), data.k_p,
+                          data.c_p, w_b, zz["bogie"] - zz["wheel"])
+        b.vertical_spring(b.point(ballast, [0, 0, 0]), b.point(sleeper, [0, 0, 0]),
+                          2 * tm.k_sleeper_support, 2 * tm.c_sleeper_support, w_w + m_s * g,
+                          zz["sleeper"] - zz["ballast"])
+        b.vertical_spring(b.ground_point([0, 0, zz["ground"]]), b.point(ballast, [0, 0, 0]),
+                          2 * tm.k_ballast_support, 2 * tm.c_ballast_support,
+                          w_w + (m_s + 2 * tm.m_ballast) * g, zz["ballast"] - zz["ground"])
+        if contact == "rigid":
+            uf = _input_law(b, var, None, symbolic, "rigid")
+            m_r = b.mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=model.nodes["sleeper"], coordinate=0))
+            m_w = b.mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=model.nodes["wheel"], coordinate=0))
+            model.contact_item = b.mbs.AddObject(ObjectConnectorCoordinate(
+                markerNumbers=[m_r, m_w], offsetUserFunction=uf))
+        else:
+            uf = _input_law(b, var, rate_var, symbolic, "spring")
+            model.contact_item = b.vertical_spring(
+                b.point(sleeper, [0, 0, 0]), b.point(wheel, [0, 0, 0]), 2 * model.k_contact,
+                2 * c_contact, w_w, zz["wheel"] - zz["sleeper"], user_function=uf)
+        model.static_contact_force = w_w
+        lower, lower_name = bogie, "bogie"
+
+    b.sensor_object("contact", model.contact_item, OVT.Force)
+    b.sensor_node("carbody_acc", model.nodes["carbody"], OVT.Coordinates_tt)
+    if fda_p is not None:
+        model.native = add_native_fda(b, car_b, [0, 0, 0], model.positions["carbody"], lower,
+                                      [0, 0, 0], model.positions[lower_name], fda_p,
+                                      symbolic=symbolic, name="fda")
+        b.sensor_node("plunger_z", model.native.plunger_node, OVT.Coordinates)
+    return model
+
+
+def contact_force(model: QuarterCarModel) -> np.ndarray:
+    """Stored wheel-rail (tyre) force history, compression positive [N] (the wheel load)."""
+    f = model.builder.stored("contact")
+    # spring: Force is f_z = k (d - u), negative in compression; rigid: the constraint
+    # force on the wheel coordinate's marker 1 side, -(wheel load)
+    return -f[:, -1]
+
+
+def simulate(model: QuarterCarModel, u: np.ndarray, step: float, du: np.ndarray | None = None,
+             spectral_radius: float = 0.8, output_period: float | None = None,
+             newton_rel_tol: float = 1e-8) -> None:
+    """Solve the model for the input u(t_k), t_k = k step, k = 0 .. len(u)-1.
+
+    The pre-step function writes u at the END time of the step being solved (Exudyn
+    passes that time), once per step; the input is constant within the Newton
+    iterations of a step, which is exact for the position-level constraint and the
+    spring law at the step's end.
+
+    Parameters
+    ----------
+    model : from :func:`build_quarter_car` (not yet assembled)
+    u, du : (n+1,) arrays
+        Input [m] and its rate [m/s] on the time grid (du only for contact damping).
+    step : time step [s]
+    spectral_radius : generalized-alpha rho_inf; 0.8 damps the stiff track modes
+        (> 200 Hz) numerically, leaving the modes below 20 Hz practically untouched
+    output_period : sensor output period [s] (default every step)
+    """
+    u = np.asarray(u, float)
+    n = u.size - 1
+    if n < 1:
+        raise ParameterError("the input needs at least 2 samples")
+    if not np.all(np.isfinite(u)):
+        raise ParameterError("the input contains non-finite values")
+    rows = u.tolist()
+    drows = None if du is None else np.asarray(du, float).tolist()
+    inv_h = 1.0 / step
+    set_input = model.set_input
+
+    def pre_step(mbs_, t):
+        k = int(t * inv_h + 0.5)
+        if k > n:
+            k = n
+        set_input(rows[k], drows[k] if drows is not None else 0.0)
+        return True
+
+    model.set_input(rows[0], drows[0] if drows is not None else 0.0)
+    mbs = model.mbs
+    mbs.SetPreStepUserFunction(pre_step)
+    mbs.Assemble()
+    ss = simulation_settings(step, n * step, spectral_radius, newton_rel_tol, False,
+                             output_period or step)
+    mbs.SolveDynamic(ss)
+
+
+def eigenfrequencies(model: QuarterCarModel, damped: bool = False):
+    """Eigenvalues of the assembled model about its initial state.
+
+    Uses Exudyn's constrained variant (projection into the nullspace of the
+    constraint Jacobian), which handles the rigid contact and the FDA's spherical
+    joint. Undamped: sorted eigenfrequencies [Hz]. Damped: complex eigenvalues
+    [1/s] with Im > 0 (one per oscillating pair), sorted by |lambda|.
+    """
+    mbs = model.mbs
+    if not mbs.systemIsConsistent:
+        mbs.Assemble()
+    ss = simulation_settings(1e-3, 1.0, 1.0, 1e-8, False, 1e-3)
+    n_ae = mbs.systemData.AEsize() if hasattr(mbs.systemData, "AEsize") else 1
+    w2, _ = mbs.ComputeODE2Eigenvalues(ss, computeComplexEigenvalues=damped,
+                                       useAbsoluteValues=False,
+                                       ignoreAlgebraicEquations=(n_ae == 0))
+    w2 = np.asarray(w2)
+    if not damped:
+        return np.sort(np.sqrt(np.abs(w2.real)) / (2 * np.pi))
+    lam = w2[w2.imag > 1e-9 * np.abs(w2)]
+    return lam[np.argsort(np.abs(lam))]

@@ -1,0 +1,615 @@
+"""The study's quarter-car results in Exudyn: Tables 4.7, 4.8, 4.12, 4.13 and section 3.4.
+
+What is reproduced (REFERENCE.md section 3):
+
+* road car (Table 3.1), without and with the FDA (alpha 10, k_pi 84 kN/m), 54 km/h,
+  50 s, "bad unfortified road" (Appendix C, Table C.1): rms car-body acceleration
+  0.478 -> 0.490 m/s^2, rms tyre force 3237.2 -> 3238.0 N;
+* Manchester benchmark 1 (Table 4.3) with the FDAs of Table 4.6 (alpha 50, k_pi
+  10300; alpha 100, k_pi 21500), 120 km/h, 50 s, track model B: Table 4.7 rms
+  acceleration 0.0291 -> 0.0281 (-3.4 %) / 0.0278 (-4.5 %), Table 4.8 rms wheel-rail
+  force 109099 -> 109123 / 109152 N;
+* NGT quarter car (Table 4.10) with the FDA of Table 4.11 (alpha 50, k_pi 6700),
+  same conditions: Table 4.12 0.0395 -> 0.0380 (-3.8 %), Table 4.13 153145 ->
+  153138 N.
+
+The study's "rms force" is the rms of the total wheel-rail force, static load
+included (e.g. 109099 N against a static 108981 N); we report that and, because the
+static load dominates it, also the rms of the dynamic part (the standard deviation).
+
+Excitation
+----------
+The study names the spectra but neither the level nor the band of its "standard
+German track", and its numbers cannot come from the published levels: with the
+German high-speed spectrum (:func:`ngt_fullcar.track.psd.german_psd`, = ERRI B176
+"vertical-low"/"-high") no level and band gives both conventional baselines (the
+linear models give MB1/NGT = 1.3-2.3, the study 0.74; :func:`baseline_calibration`),
+and the road spectrum of Table C.1 as printed gives 7 m/s^2 instead of 0.478 m/s^2.
+Because the FDA is nonlinear (its equivalent damping grows with its stroke), its
+effect depends on the excitation level, and the one level the study does give is
+the conventional car's rms acceleration. So the tables use (``matched``):
+
+* rail: the German high-speed spectrum shape in the band **3-150 m** (0.22-11 Hz at
+  120 km/h, so that the car-body bounce the FDA is tuned to is excited; the project's
+  full-car band), its level scaled per car so that the linear baseline (exact for the
+  conventional car) equals the study's: x 0.0292 (MB1) and x 0.0962 (NGT) of "low";
+* road: Table C.1 "bad unfortified road", S = b0 / (a0 + a2 Omega^2 + a4 Omega^4)
+  [m^2/(rad/m), one-sided, Omega = 2 pi / lambda], band **0.5-100 m** (0.15-30 Hz
+  at 54 km/h), scaled x 0.0047 the same way.
+
+``published-short`` (German "low" as published, 3-25 m, the ERRI measured range;
+road as printed) and ``published-long`` (German "low", 3-150 m) are run beside it.
+
+* Random-phase synthesis (as :mod:`ngt_fullcar.track.irregularities`) on the grid
+  dx = v h, so each time step reads one exact sample; the irregularity fades in with
+  a raised cosine over the first 2 s; evaluation from 10 s to the end (the study's
+  rail figures start at 10 or 15 s).
+* Seeds: 1 gives the table row (the study had one realization); seeds 1..n give the
+  mean and the 95 % confidence interval (Student t) of each change. All variants of
+  one seed see the same profile (common random numbers).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+
+import numpy as np
+
+from .. import linear
+from ..fda import FDAParams, preset
+from ..io import atomic_write_json, atomic_write_text
+from ..parameters import ParameterError, check_choice, check_positive
+from ..simulate import raised_cosine, software_versions
+from ..track.irregularities import check_seed
+from ..track.psd import german_psd
+
+#: Table C.1 "bad unfortified road": b0, a0, a2, a4 of S = b0 / (a0 + a2 W^2 + a4 W^4)
+BAD_UNFORTIFIED_ROAD = (0.6648117, 7.950653, 1270.181, 1.0)
+
+
+def road_psd(omega) -> np.ndarray:
+    """Table C.1 "bad unfortified road", one-sided [m^2/(rad/m)] at Omega [rad/m]."""
+    b0, a0, a2, a4 = BAD_UNFORTIFIED_ROAD
+    w2 = np.asarray(omega, float) ** 2
+    return b0 / (a0 + w2 * (a2 + w2 * a4))
+
+
+@dataclass(frozen=True)
+class Excitation:
+    """Spectrum, band, speed (and level factor) of one quarter-car excitation."""
+
+    psd: str                 # "bad-unfortified-road", "german-low" or "german-high"
+    lambda_min: float        # [m]
+    lambda_max: float        # [m]
+    speed: float             # [m/s]
+    #: factor on the PSD (1 = as published; see :func:`level_matched`)
+    scale: float = 1.0
+
+    def psd_func(self):
+        """Omega [rad/m] -> scale * S(Omega), one-sided [m^2/(rad/m)]."""
+        c = self.scale
+        if self.psd == "bad-unfortified-road":
+            return lambda om: c * road_psd(om)
+        if self.psd in ("german-low", "german-high"):
+            q = self.psd.split("-")[1]
+            return lambda om: c * german_psd(q, om)
+        raise ParameterError(f"psd = {self.psd!r} is not allowed: must be one of "
+                             "'bad-unfortified-road', 'german-low', 'german-high'")
+
+    def describe(self) -> str:
+        lvl = "" if self.scale == 1.0 else f" x {self.scale:.4g} (level-matched)"
+        return (f"{self.psd}{lvl}, {self.lambda_min:g}-{self.lambda_max:g} m, "
+                f"{self.speed * 3.6:g} km/h")
+
+
+ROAD_PUBLISHED = Excitation("bad-unfortified-road", 0.5, 100.0, 54 / 3.6)
+RAIL_SHORT = Excitation("german-low", 3.0, 25.0, 120 / 3.6)
+RAIL_LONG = Excitation("german-low", 3.0, 150.0, 120 / 3.6)
+
+
+def linear_baseline_rms(car: str, exc: Excitation) -> float:
+    """Frequency-domain rms car-body acceleration of the conventional quarter car [m/s^2].
+
+    Road: :func:`linear.road_quarter_car`; rail: :func:`linear.rail_quarter_car_track`
+    (rigid contact), for the one-sided spectrum of ``exc`` over its band.
+    """
+    if car == "road":
+        s = linear.road_quarter_car()
+    else:
+        fn = {"mb1": linear.manchester_benchmark_1_quarter, "ngt": linear.ngt_quarter_car}[car]
+        s = linear.rail_quarter_car_track(fn())
+    h = lambda w: linear.output_response(s, w, "z_c", "acceleration")[:, 0]  # noqa: E731
+    return float(linear.rms_from_psd(h, exc.psd_func(), exc.speed, exc.lambda_min, exc.lambda_max))
+
+
+def level_matched(car: str, exc: Excitation) -> Excitation:
+    """``exc`` with the PSD scaled so that the linear baseline rms equals the study's.
+
+    The study gives neither the level nor the band of its "standard German track"
+    (and its road level makes no sense with a linear tyre, see the docs), but it gives
+    the conventional car's rms acceleration. The FDA's damping grows with its stroke
+    (c = 8/(3 pi) C_q w X), so its effect depends on the excitation level: matching the
+    baseline rms fixes that level. The linear model is exact for the baseline.
+    """
+    base = replace(exc, scale=1.0)
+    target = STUDY[car]["baseline"]["rms_acc"]
+    return replace(exc, scale=(target / linear_baseline_rms(car, base)) ** 2)
+
+
+# the study's numbers (REFERENCE.md section 3; thesis Fig. 3.5/3.6, 4.14-4.17, 4.22/4.23)
+STUDY = {
+    "road": {"baseline": {"rms_acc": 0.478166, "rms_force": 3237.213689},
+             "road-car": {"rms_acc": 0.489541, "rms_force": 3237.956647}},
+    "mb1": {"baseline": {"rms_acc": 0.0291, "rms_force": 109099.0},
+            "mb1-alpha50": {"rms_acc": 0.0281, "rms_force": 109123.0, "reduction": -3.4},
+            "mb1-alpha100": {"rms_acc": 0.0278, "rms_force": 109152.0, "reduction": -4.5}},
+    "ngt": {"baseline": {"rms_acc": 0.0395, "rms_force": 153145.0},
+            "ngt-quarter": {"rms_acc": 0.0380, "rms_force": 153138.0, "reduction": -3.8}},
+}
+#: the study's FDA variants per car
+VARIANTS = {"road": ("road-car",), "mb1": ("mb1-alpha50", "mb1-alpha100"), "ngt": ("ngt-quarter",)}
+CAR_TITLES = {"road": "road car (Table 3.1), 54 km/h", "mb1": "Manchester benchmark 1 (Tables 4.7, 4.8), 120 km/h",
+              "ngt": "NGT quarter car (Tables 4.12, 4.13), 120 km/h"}
+
+
+def random_phase_profile(n: int, dx: float, psd_func, lambda_min: float, lambda_max: float,
+                         rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """Random-phase profile z and slope dz/dx on x_k = k dx for any one-sided PSD.
+
+    The method of :func:`ngt_fullcar.track.irregularities.synthesize` (one phase per
+    FFT bin, in order; period max(n, 4 lambda_max / dx) points; A_m = sqrt(2 S dOmega)),
+    for a spectrum given as a function, so that the road spectrum works too. For
+    ``german_psd('low', .)`` it reproduces ``synthesize(..., 'vertical-low', ...)``.
+    """
+    from scipy import fft as sfft
+    n_period = max(n, math.ceil(4 * lambda_max / dx))
+    nb = n_period // 2 + 1
+    k = np.arange(nb)
+    d_omega = 2 * np.pi / (n_period * dx)
+    omega = k * d_omega
+    phase = rng.uniform(0.0, 2 * np.pi, size=nb)
+    with np.errstate(divide="ignore"):
+        lam = np.where(k > 0, 2 * np.pi / np.where(k > 0, omega, 1.0), np.inf)
+    band = (lam >= lambda_min) & (lam <= lambda_max) & (k > 0) & (2 * k < n_period)
+    amp = np.zeros(nb)
+    amp[band] = np.sqrt(2.0 * np.asarray(psd_func(omega[band]), float) * d_omega)
+    spec = (0.5 * n_period) * amp * np.exp(1j * phase)
+    return sfft.irfft(spec, n_period)[:n], sfft.irfft(1j * omega * spec, n_period)[:n]
+
+
+def input_history(exc: Excitation, duration: float, step: float, seed: int,
+                  fade_in: float = 2.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(t, u, u') on t_k = k step: the profile at s = v t, faded in over ``fade_in`` s."""
+    n = int(round(duration / step)) + 1
+    dx = exc.speed * step
+    if dx > exc.lambda_min / 4:
+        raise ParameterError(f"step = {step} is too long: v h = {dx:.3f} m must be <= "
+                             f"lambda_min / 4 = {exc.lambda_min / 4} m")
+    z, dz = random_phase_profile(n, dx, exc.psd_func(), exc.lambda_min, exc.lambda_max,
+                                 np.random.default_rng(check_seed(seed)))
+    t = np.arange(n) * step
+    ramp = raised_cosine(t, fade_in)
+    dramp = np.gradient(ramp, t)
+    return t, ramp * z, ramp * dz * exc.speed + dramp * z
+
+
+@dataclass
+class QuarterRun:
+    """Settings of one quarter-car run."""
+
+    car: str = "ngt"
+    fda: str | FDAParams | None = None      # None/"none", preset name, or FDAParams
+    duration: float = 50.0                  # [s]
+    seed: int = 1
+    step: float = 1e-3                      # [s]
+    eval_start: float = 10.0                # [s]
+    fade_in: float = 2.0                    # [s]
+    contact: str = "rigid"
+    k_pi_factor: float = 1.0                # scales the FDA's k_pi (sensitivity)
+    symbolic: bool = True
+    excitation: Excitation | None = None
+
+    def validate(self) -> None:
+        from ..model.quarter_car import CARS, CONTACTS
+        check_choice("car", self.car, CARS)
+        check_choice("contact", self.contact, CONTACTS)
+        check_positive("duration", self.duration)
+        check_positive("step", self.step)
+        check_positive("k_pi_factor", self.k_pi_factor)
+        check_seed(self.seed)
+        if self.duration / self.step < 10:
+            raise ParameterError(f"duration = {self.duration} is too short for step = {self.step}: "
+                                 "need at least 10 steps")
+        if not 0 <= self.eval_start < self.duration:
+            raise ParameterError(f"eval_start = {self.eval_start} is not allowed: must be in "
+                                 f"[0, duration = {self.duration}) s")
+
+
+def run_quarter(run: QuarterRun, keep_series: bool = False) -> dict:
+    """Simulate one quarter car; return the rms values and run facts (SI, JSON-able)."""
+    from ..model import quarter_car as qc
+    run.validate()
+    fda = qc.resolve_fda(run.car, run.fda)
+    if fda is not None and run.k_pi_factor != 1.0:
+        fda = replace(fda, k_pi=fda.k_pi * run.k_pi_factor)
+    exc = run.excitation or excitation(run.car)
+    wall0 = time.perf_counter()
+    t, u, du = input_history(exc, run.duration, run.step, run.seed, run.fade_in)
+    model = qc.build_quarter_car(run.car, fda, contact=run.contact, symbolic=run.symbolic)
+    qc.simulate(model, u, run.step, du if model.rate_name else None)
+    b = model.builder
+    acc = b.stored("carbody_acc")
+    ts, a = acc[:, 0], acc[:, 1]
+    F = qc.contact_force(model)
+    if not (np.all(np.isfinite(a)) and np.all(np.isfinite(F))):
+        raise RuntimeError("the quarter-car run produced non-finite values")
+    mask = ts >= run.eval_start - 1e-9
+    out = {"car": run.car, "fda": None if fda is None else (run.fda if isinstance(run.fda, str) else "custom"),
+           "fda_params": None if fda is None else fda.to_dict(),
+           "k_pi_N_m": None if fda is None else fda.k_pi, "k_pi_factor": run.k_pi_factor,
+           "contact": model.contact, "speed_kmh": exc.speed * 3.6, "duration_s": run.duration,
+           "seed": run.seed, "step_s": run.step, "psd": exc.psd,
+           "band_m": [exc.lambda_min, exc.lambda_max],
+           "evaluation_window_s": [float(ts[mask][0]), float(ts[mask][-1])],
+           "fade_in_s": run.fade_in,
+           "rms_acc_m_s2": float(np.sqrt(np.mean(a[mask] ** 2))),
+           "rms_force_N": float(np.sqrt(np.mean(F[mask] ** 2))),
+           "std_force_N": float(np.std(F[mask])),
+           "static_force_N": model.static_contact_force,
+           "min_force_N": float(F[mask].min()),
+           "contact_loss_fraction": float(np.mean(F[mask] <= 0)),
+           "rms_input_m": float(np.sqrt(np.mean(u[t >= run.eval_start - 1e-9] ** 2)))}
+    if fda is not None:
+        s_rel = b.stored("fda_damper_disp")[:, 3]
+        out["fda_rms_s_rel_m"] = float(np.sqrt(np.mean(s_rel[mask] ** 2)))
+        out["fda_max_s_rel_m"] = float(np.abs(s_rel[mask]).max())
+        out["fda_stroke_margin_m"] = float(fda.stroke / 2 - out["fda_max_s_rel_m"])
+    out["wall_time_s"] = time.perf_counter() - wall0
+    if keep_series:
+        out["series"] = {"t": ts, "acc": a, "force": F,
+                         "s_rel": b.stored("fda_damper_disp")[:, 3] if fda is not None else None}
+    return out
+
+
+EXCITATION_CONFIGS = ("matched", "published-short", "published-long")
+
+
+def excitation(car: str, config: str = "matched") -> Excitation:
+    """The excitation of a car for one of :data:`EXCITATION_CONFIGS`.
+
+    * ``matched`` (the tables): rail - German high-speed spectrum shape, 3-150 m,
+      level scaled so the linear baseline equals the study's conventional rms
+      (:func:`level_matched`); road - Table C.1 "bad unfortified road", 0.5-100 m,
+      scaled the same way;
+    * ``published-short``: rail - German "low" level as published, 3-25 m (the ERRI
+      measured range); road - Table C.1 as printed;
+    * ``published-long``: rail - German "low" as published, 3-150 m; road - as printed.
+    """
+    check_choice("excitation", config, EXCITATION_CONFIGS)
+    if car == "road":
+        return level_matched(car, ROAD_PUBLISHED) if config == "matched" else ROAD_PUBLISHED
+    if config == "matched":
+        return level_matched(car, RAIL_LONG)
+    return RAIL_SHORT if config == "published-short" else RAIL_LONG
+
+
+# --------------------------------------------------------------------------
+# linear checks of the excitation level
+# --------------------------------------------------------------------------
+
+def baseline_calibration(levels=("low", "high"),
+                         bands=((3.0, 25.0), (3.0, 150.0), (1.0, 150.0))) -> list[dict]:
+    """Linear rms car-body acceleration of the rail baselines for published spectra and bands.
+
+    The evidence for :func:`level_matched`: no published level and band gives both
+    of the study's baselines.
+    """
+    rows = []
+    for car in ("mb1", "ngt"):
+        for q in levels:
+            for lo, hi in bands:
+                e = Excitation(f"german-{q}", lo, hi, RAIL_LONG.speed)
+                rows.append({"car": car, "level": q, "band_m": [lo, hi],
+                             "rms_acc_m_s2": linear_baseline_rms(car, e),
+                             "study_m_s2": STUDY[car]["baseline"]["rms_acc"]})
+    return rows
+
+
+def quasi_linear_reduction(car: str, variant: str, exc: Excitation | None = None,
+                           k_pi_factor: float = 1.0) -> dict:
+    """The study's design model: change of rms car-body acceleration with c_fda(w, X).
+
+    c_fda(w) = 8/(3 pi) C_q w X (Eq. 2.43) with the self-consistent X = sqrt(2)
+    sigma_rel (Brent; :func:`ngt_fullcar.design.random_amplitude` for the rail cars),
+    then the frequency-domain rms of the linear quarter car (rail: on track B, rigid
+    contact; road: :func:`ngt_fullcar.linear.road_quarter_car`).
+    """
+    import scipy.optimize
+
+    from .. import design
+    exc = exc or excitation(car)
+    fda = preset(variant)
+    fda = replace(fda, k_pi=fda.k_pi * k_pi_factor)
+    psd = exc.psd_func()
+    band = (exc.speed, exc.lambda_min, exc.lambda_max)
+
+    def rms(s, out="z_c", kind="acceleration"):
+        h = lambda w: linear.output_response(s, w, out, kind)[:, 0]  # noqa: E731
+        return float(linear.rms_from_psd(h, psd, *band))
+
+    if car == "road":
+        def system(X):
+            return linear.road_quarter_car(fda=fda, c_fda=linear.c_fda_law(fda, X))
+        g = lambda X: X - math.sqrt(2.0) * rms(system(X), "fda_rel", "displacement")  # noqa: E731
+        hi = max(math.sqrt(2.0) * rms(system(1e-9), "fda_rel", "displacement"), 2e-9)
+        X = float(scipy.optimize.brentq(g, 1e-9, hi, rtol=1e-6))
+        r0, r1 = rms(linear.road_quarter_car()), rms(system(X))
+    else:
+        data = {"mb1": linear.manchester_benchmark_1_quarter, "ngt": linear.ngt_quarter_car}[car]()
+        X = design.random_amplitude(data, fda, psd, *band)
+        r0 = rms(design.quarter_car_system(data, None))
+        r1 = rms(design.quarter_car_system(data, fda, X))
+    return {"amplitude_m": X, "rms_base_m_s2": r0, "rms_fda_m_s2": r1,
+            "reduction_pct": 100 * (r1 / r0 - 1)}
+
+
+# --------------------------------------------------------------------------
+# the scenario
+# --------------------------------------------------------------------------
+
+def _run_task(task: QuarterRun) -> dict:
+    return run_quarter(task)
+
+
+def run_all(tasks, workers: int = 2) -> list[dict]:
+    """Run the tasks (processes when workers > 1), results in task order."""
+    if workers <= 1 or len(tasks) <= 1:
+        return [_run_task(t) for t in tasks]
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor
+    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as ex:
+        return list(ex.map(_run_task, tasks, chunksize=1))
+
+
+def _ci95(x) -> tuple[float, float, float]:
+    """Mean and the 95 % Student-t confidence interval of the mean."""
+    from scipy.stats import t as student_t
+    x = np.asarray(x, float)
+    m = float(x.mean())
+    if x.size < 2:
+        return m, float("nan"), float("nan")
+    h = float(student_t.ppf(0.975, x.size - 1) * x.std(ddof=1) / math.sqrt(x.size))
+    return m, m - h, m + h
+
+
+def _change(runs, base, seeds, key):
+    return [100 * (runs[s][key] / base[s][key] - 1) for s in seeds]
+
+
+def quarter_tables(seeds=tuple(range(1, 11)), k_pi_factors=(0.5, 1.0, 2.0), duration: float = 50.0,
+                   step: float = 1e-3, contact: str = "rigid", workers: int = 2,
+                   out_dir: str | Path | None = "results", table_seed: int | None = None,
+                   configs=EXCITATION_CONFIGS) -> dict:
+    """Run the scenario; write ``quarter_car_tables.md`` and ``.json`` (atomic) to ``out_dir``.
+
+    Parameters
+    ----------
+    seeds : Monte-Carlo seeds (common random numbers); ``table_seed`` (default the first)
+        gives the table row
+    k_pi_factors : the NGT k_pi sensitivity (factors on the study's 6700 N/m), run with
+        the first of ``configs``
+    configs : excitation configurations (:data:`EXCITATION_CONFIGS`); the first is the table's
+    out_dir : None writes nothing
+    """
+    seeds = [check_seed(s) for s in seeds]
+    if not seeds:
+        raise ParameterError("seeds must not be empty")
+    table_seed = seeds[0] if table_seed is None else check_seed(table_seed)
+    if table_seed not in seeds:
+        raise ParameterError(f"table_seed = {table_seed} is not among the seeds {seeds}")
+    configs = list(configs)
+    for c in configs:
+        check_choice("excitation", c, EXCITATION_CONFIGS)
+    for f in k_pi_factors:
+        check_positive("k_pi factor", f)
+    wall0 = time.perf_counter()
+    exc = {(cfg, car): excitation(car, cfg) for cfg in configs for car in ("road", "mb1", "ngt")}
+    # the road car has one published excitation: run it for "matched" and "published-short"
+    road_cfgs = [c for c in configs if c != "published-long"] or configs[:1]
+    tasks, keys = [], []
+
+    def add(cfg, car, variant, seed, f=1.0):
+        tasks.append(QuarterRun(car, None if variant == "baseline" else variant, duration, seed,
+                                step, contact=contact, k_pi_factor=f, excitation=exc[(cfg, car)]))
+        keys.append((cfg, car, variant, f, seed))
+
+    for cfg in configs:
+        for car in ("road", "mb1", "ngt"):
+            if car == "road" and cfg not in road_cfgs:
+                continue
+            for seed in seeds:
+                for v in ("baseline",) + VARIANTS[car]:
+                    add(cfg, car, v, seed)
+    for f in k_pi_factors:
+        if f != 1.0:
+            for seed in seeds:
+                add(configs[0], "ngt", "ngt-quarter", seed, f)
+    results = run_all(tasks, workers)
+    by = dict(zip(keys, results))
+
+    main = configs[0]
+    cars = {}
+    for car in ("road", "mb1", "ngt"):
+        base = {s: by[(main, car, "baseline", 1.0, s)] for s in seeds}
+        rows = [_row(car, "baseline", base, None, table_seed)]
+        for v in VARIANTS[car]:
+            rows.append(_row(car, v, {s: by[(main, car, v, 1.0, s)] for s in seeds}, base,
+                             table_seed))
+        for r in rows[1:]:
+            r["quasi_linear_change_acc_pct"] = quasi_linear_reduction(
+                car, r["variant"], exc[(main, car)])["reduction_pct"]
+        cars[car] = {"excitation": asdict(exc[(main, car)]) | {"description": exc[(main, car)].describe()},
+                     "rows": rows}
+
+    sens = []
+    base = {s: by[(main, "ngt", "baseline", 1.0, s)] for s in seeds}
+    for f in k_pi_factors:
+        rs = {s: by[(main, "ngt", "ngt-quarter", f, s)] for s in seeds}
+        red = _change(rs, base, seeds, "rms_acc_m_s2")
+        m, lo, hi = _ci95(red)
+        ql = quasi_linear_reduction("ngt", "ngt-quarter", exc[(main, "ngt")], k_pi_factor=f)
+        sens.append({"k_pi_factor": f, "k_pi_N_m": rs[seeds[0]]["k_pi_N_m"],
+                     "change_table_seed_pct": red[seeds.index(table_seed)],
+                     "change_mean_pct": m, "change_ci95_pct": [lo, hi],
+                     "max_stroke_m": rs[table_seed]["fda_max_s_rel_m"],
+                     "quasi_linear_change_pct": ql["reduction_pct"],
+                     "quasi_linear_amplitude_m": ql["amplitude_m"]})
+
+    other = []
+    for cfg in configs[1:]:
+        for car in ("road", "mb1", "ngt"):
+            if car == "road" and cfg not in road_cfgs:
+                continue
+            base = {s: by[(cfg, car, "baseline", 1.0, s)] for s in seeds}
+            for v in VARIANTS[car]:
+                rs = {s: by[(cfg, car, v, 1.0, s)] for s in seeds}
+                m, lo, hi = _ci95(_change(rs, base, seeds, "rms_acc_m_s2"))
+                fm, flo, fhi = _ci95(_change(rs, base, seeds, "std_force_N"))
+                sb = STUDY[car]
+                other.append({"config": cfg, "car": car, "variant": v,
+                              "excitation": exc[(cfg, car)].describe(),
+                              "rms_acc_base_mean_m_s2": float(np.mean([base[s]["rms_acc_m_s2"] for s in seeds])),
+                              "change_acc_mean_pct": m, "change_acc_ci95_pct": [lo, hi],
+                              "change_std_force_mean_pct": fm, "change_std_force_ci95_pct": [flo, fhi],
+                              "contact_loss_fraction_base": float(np.mean([base[s]["contact_loss_fraction"] for s in seeds])),
+                              "quasi_linear_change_acc_pct": quasi_linear_reduction(car, v, exc[(cfg, car)])["reduction_pct"],
+                              "study_change_acc_pct": 100 * (sb[v]["rms_acc"] / sb["baseline"]["rms_acc"] - 1)})
+
+    doc = {"description": "Quarter cars of the study (Tables 4.7, 4.8, 4.12, 4.13; section 3.4) in Exudyn",
+           "settings": {"duration_s": duration, "step_s": step, "seeds": seeds,
+                        "table_seed": table_seed, "contact": contact, "fade_in_s": 2.0,
+                        "evaluation_start_s": 10.0, "table_excitation": main,
+                        "configs": configs, "speed_kmh": {"road": 54.0, "rail": 120.0}},
+           "cars": cars, "k_pi_sensitivity_ngt": sens, "other_excitations": other,
+           "baseline_calibration": baseline_calibration(),
+           "runs": [dict(r, config=k[0]) for k, r in zip(keys, results)],
+           "wall_time_s": time.perf_counter() - wall0, "software": software_versions()}
+    if out_dir is not None:
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        atomic_write_json(out / "quarter_car_tables.json", doc)
+        atomic_write_text(out / "quarter_car_tables.md", format_markdown(doc))
+    return doc
+
+
+def _row(car, variant, runs: dict, base: dict | None, table_seed: int) -> dict:
+    seeds = sorted(runs)
+    r = runs[table_seed]
+    st = STUDY[car].get(variant, {})
+    row = {"variant": variant, "k_pi_N_m": r["k_pi_N_m"],
+           "rms_acc_m_s2": r["rms_acc_m_s2"], "rms_force_N": r["rms_force_N"],
+           "std_force_N": r["std_force_N"], "static_force_N": r["static_force_N"],
+           "study_rms_acc_m_s2": st.get("rms_acc"), "study_rms_force_N": st.get("rms_force"),
+           "rms_acc_mean_m_s2": float(np.mean([runs[s]["rms_acc_m_s2"] for s in seeds])),
+           "contact_loss_fraction": r["contact_loss_fraction"]}
+    if st:
+        row["diff_rms_acc_vs_study_pct"] = 100 * (r["rms_acc_m_s2"] / st["rms_acc"] - 1)
+        row["diff_rms_force_vs_study_N"] = r["rms_force_N"] - st["rms_force"]
+    if "fda_max_s_rel_m" in r:
+        row["fda_max_s_rel_m"] = r["fda_max_s_rel_m"]
+        row["fda_rms_s_rel_m"] = r["fda_rms_s_rel_m"]
+    if base is not None:
+        b0 = base[table_seed]
+        row["change_acc_pct"] = 100 * (r["rms_acc_m_s2"] / b0["rms_acc_m_s2"] - 1)
+        row["change_std_force_pct"] = 100 * (r["std_force_N"] / b0["std_force_N"] - 1)
+        row["change_rms_force_N"] = r["rms_force_N"] - b0["rms_force_N"]
+        m, lo, hi = _ci95(_change(runs, base, seeds, "rms_acc_m_s2"))
+        row["change_acc_mean_pct"], row["change_acc_ci95_pct"] = m, [lo, hi]
+        m, lo, hi = _ci95(_change(runs, base, seeds, "std_force_N"))
+        row["change_std_force_mean_pct"], row["change_std_force_ci95_pct"] = m, [lo, hi]
+        sb = STUDY[car]["baseline"]
+        row["study_change_acc_pct"] = 100 * (st["rms_acc"] / sb["rms_acc"] - 1)
+        row["study_change_rms_force_N"] = st["rms_force"] - sb["rms_force"]
+        row["diff_change_acc_vs_study_pp"] = row["change_acc_mean_pct"] - row["study_change_acc_pct"]
+    return row
+
+
+def _f(x, fmt="{:.4g}"):
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "-"
+    return fmt.format(x)
+
+
+def _ci(m, ci, fmt="{:+.2f}"):
+    if m is None:
+        return "-"
+    return f"{fmt.format(m)} ({fmt.format(ci[0])}, {fmt.format(ci[1])})"
+
+
+def format_markdown(doc: dict) -> str:
+    """The Markdown report of :func:`quarter_tables`."""
+    s = doc["settings"]
+    L = ["# Quarter cars: the study's Tables 4.7, 4.8, 4.12, 4.13 and section 3.4 in Exudyn", "",
+         f"Exudyn quarter cars (`ngt_fullcar.model.quarter_car`), native FDA. Runs of "
+         f"{s['duration_s']:g} s at {s['speed_kmh']['road']:g} km/h (road) and "
+         f"{s['speed_kmh']['rail']:g} km/h (rail), step {s['step_s'] * 1e3:g} ms; irregularity "
+         f"faded in over {s['fade_in_s']:g} s, evaluation from {s['evaluation_start_s']:g} s to the "
+         f"end. Table row: seed {s['table_seed']}; Monte Carlo over seeds {s['seeds']} (mean and "
+         "95 % CI of the mean, Student t; all variants of a seed see the same profile). Rail: track "
+         f"model B, {s['contact']} contact (irregularity as a displacement between wheel and rail, "
+         "as the study's Dymola model).", "",
+         "rms force = rms of the total wheel-rail (tyre) force, static load included, as the study "
+         "reports it; std force = rms of its dynamic part. Change = FDA relative to the "
+         "conventional car (negative = reduction).", ""]
+    for car, block in doc["cars"].items():
+        rows = block["rows"]
+        L += [f"## {CAR_TITLES[car]}", "", f"Excitation: {block['excitation']['description']}.", "",
+              "| variant | k_pi [N/m] | rms acc [m/s^2] | study | change [%] | study [%] | "
+              "mean change (95 % CI) [%] | mean - study [pp] | quasi-linear [%] | rms force [N] | "
+              "study [N] | std force [N] | change std force, mean (95 % CI) [%] | max stroke [mm] |",
+              "| " + " | ".join(["---"] * 14) + " |"]
+        for r in rows:
+            L.append("| " + " | ".join([
+                r["variant"], _f(r["k_pi_N_m"], "{:.0f}"), _f(r["rms_acc_m_s2"], "{:.4f}"),
+                _f(r["study_rms_acc_m_s2"], "{:.4f}"), _f(r.get("change_acc_pct"), "{:+.2f}"),
+                _f(r.get("study_change_acc_pct"), "{:+.1f}"),
+                _ci(r.get("change_acc_mean_pct"), r.get("change_acc_ci95_pct")),
+                _f(r.get("diff_change_acc_vs_study_pp"), "{:+.2f}"),
+                _f(r.get("quasi_linear_change_acc_pct"), "{:+.2f}"),
+                _f(r["rms_force_N"], "{:.1f}"), _f(r["study_rms_force_N"], "{:.1f}"),
+                _f(r["std_force_N"], "{:.1f}"),
+                _ci(r.get("change_std_force_mean_pct"), r.get("change_std_force_ci95_pct")),
+                _f(r.get("fda_max_s_rel_m") and 1e3 * r["fda_max_s_rel_m"], "{:.1f}")]) + " |")
+        L.append("")
+    L += ["## NGT: sensitivity to k_pi (change of rms car-body acceleration)", "",
+          "| k_pi factor | k_pi [N/m] | change, table seed [%] | mean (95 % CI) [%] | "
+          "quasi-linear [%] | max stroke [mm] |", "| --- | --- | --- | --- | --- | --- |"]
+    for r in doc["k_pi_sensitivity_ngt"]:
+        L.append(f"| {r['k_pi_factor']:g} | {r['k_pi_N_m']:.0f} | {r['change_table_seed_pct']:+.2f} | "
+                 f"{_ci(r['change_mean_pct'], r['change_ci95_pct'])} | "
+                 f"{r['quasi_linear_change_pct']:+.2f} | {1e3 * r['max_stroke_m']:.1f} |")
+    L += ["", "Quasi-linear = the study's design model: c_fda = 8/(3 pi) C_q w X with the "
+          "self-consistent X = sqrt(2) sigma_rel, frequency-domain rms over the same spectrum and band.", ""]
+    if doc["other_excitations"]:
+        L += ["## Other excitations (published levels, no matching)", "",
+              "| excitation | car | variant | baseline rms acc, mean [m/s^2] | change acc, mean (95 % CI) [%] | "
+              "quasi-linear [%] | study [%] | change std force, mean (95 % CI) [%] | baseline contact loss [%] |",
+              "| " + " | ".join(["---"] * 9) + " |"]
+        for r in doc["other_excitations"]:
+            L.append(f"| {r['excitation']} | {r['car']} | {r['variant']} | {r['rms_acc_base_mean_m_s2']:.4f} | "
+                     f"{_ci(r['change_acc_mean_pct'], r['change_acc_ci95_pct'])} | "
+                     f"{_f(r['quasi_linear_change_acc_pct'], '{:+.2f}')} | {r['study_change_acc_pct']:+.1f} | "
+                     f"{_ci(r['change_std_force_mean_pct'], r['change_std_force_ci95_pct'])} | "
+                     f"{100 * r['contact_loss_fraction_base']:.1f} |")
+        L.append("")
+    L += ["## Linear baselines for the published German levels and bands", "",
+          "| car | level | band [m] | rms acc [m/s^2] | study [m/s^2] |", "| --- | --- | --- | --- | --- |"]
+    for r in doc["baseline_calibration"]:
+        L.append(f"| {r['car']} | {r['level']} | {r['band_m'][0]:g}-{r['band_m'][1]:g} | "
+                 f"{r['rms_acc_m_s2']:.4f} | {r['study_m_s2']:.4f} |")
+    L += ["", f"{len(doc['runs'])} runs, wall time {doc['wall_time_s']:.0f} s; exudyn "
+          f"{doc['software'].get('exudyn')}.", ""]
+    return "\n".join(L)
