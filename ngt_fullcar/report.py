@@ -216,14 +216,16 @@ def _reduction_chart(analysis: dict, out: Path) -> str:
         m = [s.get("reduction_mean_pct", np.nan) for s in st]
         e = [s.get("reduction_ci95_pct", np.nan) for s in st]
         e = [0 if not np.isfinite(v) else v for v in e]
-        ax.bar(x + i * w, m, w, yerr=e, capsize=3, label=f"ours, {mode} (mean, 95 % CI)")
+        n = min(s.get("n_seeds", 0) for s in st)
+        lab = f"ours, {mode} (seed 1)" if n < 2 else f"ours, {mode} ({n} seeds: mean, 95 % CI)"
+        ax.bar(x + i * w, m, w, yerr=e, capsize=3, label=lab)
     ax.bar(x + len(modes) * w, [STUDY[c][2] for c in cases], w, color="0.6", label="study (1 realization)")
     ax.set_xticks(x + w * len(modes) / 2, [c.replace("case", "case ") for c in cases])
     ax.set_ylabel("reduction of rms car-body acc. z [%]")
     ax.axhline(0, color="k", lw=0.8)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, axis="y")
-    ax.set_title(f"Reduction against the baseline, {len(analysis['seeds'])} seeds")
+    ax.set_title("Reduction of the rms car-body acceleration against the baseline")
     _save(fig, out / "reductions.png")
     return "reductions.png"
 

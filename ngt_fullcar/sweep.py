@@ -119,7 +119,9 @@ def run_tasks(tasks: list[Task], cache: Cache, jobs: int | None = None,
         from tqdm import tqdm
         bar = tqdm(total=len(todo_items), unit="run", desc="runs")
     try:
-        if scheduler is not None:
+        if not todo_items:
+            pass  # everything is cached
+        elif scheduler is not None:
             _run_dask(todo_items, cache, scheduler, bar)
         elif jobs == 1 or len(todo_items) == 1:
             for k, t in todo_items:

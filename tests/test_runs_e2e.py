@@ -127,6 +127,8 @@ def test_sweep_resumes_without_recomputing(tmp_path):
     assert all(r is not None for r in res)
     assert len(list((tmp_path / "cache").iterdir())) == 3
     assert (tmp_path / "cache" / done[0] / "summary.json").stat().st_mtime_ns == first
+    # all cached: nothing runs, results come back
+    assert all(r is not None for r in run_tasks(tasks, cache, jobs=2, progress=False))
     # a changed parameter is a new run
     changed = Task("case1", "native", ModelParams.from_dict({"vehicle": {"c_secondary": 14000.0}},
                                                             tasks[0].params))

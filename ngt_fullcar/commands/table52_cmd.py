@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+import numpy as np
+
 from .run_cmd import add_run_options, params_from_args
 
 HELP = """\
@@ -63,7 +65,7 @@ def main(args) -> int:
         st = an["stats"].get(f"{r['case']}/{r['fda']}", {})
         red = "" if r["reduction_pct"] is None else (
             f" reduction {r['reduction_pct']:5.2f} % (study {r['study_reduction_pct']:.2f} %)"
-            + ("" if st.get("reduction_ci95_pct") is None else
+            + ("" if not np.isfinite(st.get("reduction_ci95_pct") or float("nan")) else
                f", mean over seeds {st['reduction_mean_pct']:.2f} +- {st['reduction_ci95_pct']:.2f} %"))
         print(f"{r['case']:8s} {r['fda']:6s} rms {r['rms_acc_z_m_s2']:.4f} (study "
               f"{r['study_rms_acc_z_m_s2']:.4f}) Wz {r['wz']:.2f} (study {r['study_wz']:.2f}){red}")

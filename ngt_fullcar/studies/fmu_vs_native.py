@@ -118,6 +118,9 @@ def quarter_car_pairs(car: str = "ngt", variants=("case1", "case2", "case3", "ca
 
 def full_car_pairs(params: ModelParams, cache_dir, jobs=None, fmu_path=None,
                    progress: bool = True) -> list[dict]:
+    if fmu_path is None:  # resolve as table52 does, so both share the cached runs
+        from ..fmu_build import fmu_path as built_fmu
+        fmu_path = str(built_fmu())
     tasks = [Task("baseline", "none", params, keep_series=True)]
     for case in CASES[1:]:
         for mode in ("native", "fmu"):

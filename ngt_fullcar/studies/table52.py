@@ -132,7 +132,8 @@ def analyse(tasks: list[Task], results, modes: list[str], report_seed: int) -> d
                 st["reduction_mean_pct"], st["reduction_ci95_pct"], st["reduction_sd_pct"] = mean_ci(reds)
                 st["reduction_dyn_mean_pct"], st["reduction_dyn_ci95_pct"], _ = mean_ci(reds_dyn)
                 lo = st["reduction_mean_pct"] - st["reduction_ci95_pct"]
-                st["significant"] = bool(np.isfinite(lo) and lo > 0)
+                if len(reds) >= 2:
+                    st["significant"] = bool(lo > 0)
                 st["reductions_pct"] = reds
             stats[f"{case}/{mode}"] = st
     ranking = {}
@@ -140,7 +141,8 @@ def analyse(tasks: list[Task], results, modes: list[str], report_seed: int) -> d
         means = {c: stats.get(f"{c}/{mode}", {}).get("reduction_mean_pct") for c in CASES[1:]}
         if all(v is not None for v in means.values()):
             order = sorted(means, key=lambda c: -means[c])
-            ranking[mode] = {"order": order,
+            n = min(stats.get(f"{c}/{mode}", {}).get("n_seeds", 0) for c in CASES[1:])
+            ranking[mode] = {"order": order, "n_seeds": n,
                              "study_order_holds": _ranking_holds(means)}
     return {"rows": rows, "stats": stats, "seeds": seeds, "ranking": ranking}
 
@@ -215,14 +217,14 @@ def write_tables(out: Path, analysis: dict, meta: dict) -> None:
     for key, st in stats.items():
         case, mode = key.split("/")
         ci = st.get("reduction_ci95_pct")
+        ci_txt = "-" if ci is None or not math.isfinite(ci) else "+-" + _fmt(ci, 2)
         md.append(f"| {case} | {mode} | {st['n_seeds']} | {_fmt(st['rms_mean'])} | {_fmt(st['wz_mean'], 2)} | "
-                  f"{_fmt(st.get('reduction_mean_pct'), 2)} | "
-                  f"{'-' if ci is None else '+-' + _fmt(ci, 2)} | "
+                  f"{_fmt(st.get('reduction_mean_pct'), 2)} | {ci_txt} | "
                   f"{_fmt(st.get('reduction_dyn_mean_pct'), 2)} | "
-                  f"{'-' if 'significant' not in st else ('yes' if st['significant'] else 'no')} |")
+                  f"{'-' if case == 'baseline' else '- (one seed)' if 'significant' not in st else ('yes' if st['significant'] else 'no')} |")
     md += [""]
     for mode, rk in analysis["ranking"].items():
-        md.append(f"- ranking of the mean reductions ({mode}): {' > '.join(rk['order'])}; "
+        md.append(f"- ranking of the mean reductions ({mode}, {rk['n_seeds']} seed(s)): {' > '.join(rk['order'])}; "
                   f"the study's 5 > 2 > 4 > 3 ~ 1 {'holds' if rk['study_order_holds'] else 'does not hold'}")
     md += ["", "Software: " + ", ".join(f"{k} {v}" for k, v in meta["software"].items()
                                        if k != "platform"), ""]
