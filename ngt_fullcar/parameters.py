@@ -408,15 +408,18 @@ class TrackParams(_Params):
 @dataclass(frozen=True)
 class SolverParams(_Params):
     """Exudyn solver settings. The step is justified by the step-halving check
-    (tests/test_fullcar_e2e.py and scenarios/step_convergence.py)."""
+    (tests/test_fullcar.py::test_step_halving_changes_rms_less_than_half_percent) and
+    the step study of docs/readme_performance.md."""
 
     #: time step [s]
     step: float = 1.0e-3
     #: spectral radius at infinity of generalized-alpha; [A] 0.8 damps the stiff
     #: contact/track modes (200-1500 Hz) and leaves the band below 80 Hz intact
     spectral_radius: float = 0.8
-    #: Newton relative tolerance
-    newton_rel_tol: float = 1e-8
+    #: Newton relative tolerance; 1e-6: two Newton iterations per step with a current
+    #: Jacobian (3.7 at 1e-8), and the rms results change by < 2e-7 relative against 1e-8
+    #: (benchmark, docs/readme_performance.md)
+    newton_rel_tol: float = 1e-6
     #: reuse the Jacobian (modified Newton); the baseline is linear
     modified_newton: bool = True
 
@@ -441,8 +444,10 @@ class RunSettings(_Params):
     #: share of the run evaluated for comfort; the study's "percentage of running
     #: distance 90": the first 10 % (settling) is dropped
     eval_fraction: float = 0.9
-    #: sensor output rate [Hz]; every step at 1 ms (>= 200 Hz needed by the comfort filters)
-    output_rate: float = 1000.0
+    #: sensor output rate [Hz]; every second step at 1 ms (>= 200 Hz needed by the comfort
+    #: filters; 500 Hz changes the rms results by < 2e-5 relative, halves the sensor
+    #: storage time and memory)
+    output_rate: float = 500.0
 
     def validate(self) -> None:
         check_positive("speed", self.speed)

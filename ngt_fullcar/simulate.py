@@ -42,6 +42,8 @@ POSITIONS = ("front", "centre", "rear")
 #: (section 5.5 shows the car-body acceleration of the leading car); we use the
 #: car-body centre and report all three
 TABLE_POSITION = "centre"
+#: steps between Jacobian updates signalled by the pre-step function (0.1 s at 1 ms)
+JACOBIAN_REFRESH_STEPS = 100
 
 
 class SimulationError(RuntimeError):
@@ -229,10 +231,12 @@ def run_case(case: str | int = "baseline", fda_mode: str = "native",
     if not np.all(np.isfinite(heights)):
         raise SimulationError("the track excitation contains non-finite values")
     rows = heights.tolist()
-    rate_rows = rates.tolist()
+    rate_rows = rates.tolist() if any(n is not None for n in model.rate_names) else None
     names = model.var_names
     rate_names = [n for n in model.rate_names if n is not None]
-    set_var = ESYM.variables.Set
+    # bound setters of the symbolic variables: no name lookup per step
+    setters = [ESYM.variables.Get(n).SetValue for n in names]
+    rate_setters = [ESYM.variables.Get(n).SetValue for n in rate_names]
     inv_h = 1.0 / h
     bar = _progress(progress, run.duration, f"{case}/{fda_mode}")
     coupling = None
@@ -247,18 +251,23 @@ def run_case(case: str | int = "baseline", fda_mode: str = "native",
         if k > n_steps:
             k = n_steps
         row = rows[k]
-        for name, val in zip(names, row):
-            set_var(name, val)
-        if rate_names:
-            for name, val in zip(rate_names, rate_rows[k]):
-                set_var(name, val)
+        for setter, val in zip(setters, row):
+            setter(val)
+        if rate_setters:
+            for setter, val in zip(rate_setters, rate_rows[k]):
+                setter(val)
         if not symbolic:
             for name, val in zip(names, row):
                 mbs_.variables[name] = val
-            for name, val in zip(rate_names, rate_rows[k]):
-                mbs_.variables[name] = val
+            if rate_names:
+                for name, val in zip(rate_names, rate_rows[k]):
+                    mbs_.variables[name] = val
         if coupling is not None:
             coupling.pre_step(t)
+        if k % JACOBIAN_REFRESH_STEPS == 0:
+            # the car rolls with the cant (up to 0.05 rad, roll stiffness ~ cos^2): keep the
+            # modified-Newton Jacobian current (2.0 instead of 3.7 Newton iterations per step)
+            mbs_.solverSignalJacobianUpdate = True
         if bar is not None and k - state["k_done"] >= 1000:
             bar.update((k - state["k_done"]) * h)
             state["k_done"] = k
@@ -274,7 +283,10 @@ def run_case(case: str | int = "baseline", fda_mode: str = "native",
     try:
         ok = mbs.SolveDynamic(ss)
     except Exception as exc_:  # Exudyn raises SolverError on Newton failure
-        t_fail = mbs.systemData.GetTime() if hasattr(mbs.systemData, "GetTime") else float("nan")
+        try:
+            t_fail = float(mbs.systemData.GetTime())
+        except Exception:  # pragma: no cover - older Exudyn
+            t_fail = float("nan")
         raise SimulationError(f"solver failed at t = {t_fail:.4f} s ({exc_})") from None
     finally:
         if bar is not None:

@@ -10,11 +10,19 @@ Rebuild the comfort report (index.html with PNGs) and the Table 5.2 files from
 stored runs: DIR holds run folders (each with summary.json and timeseries.npz),
 such as the run cache of `ngt-fullcar table52` (.ngt_cache/runs) or folders
 written by `ngt-fullcar run --out`. The run with time series of the lowest seed
-gives the per-case pages; all seeds give the statistics.
+gives the per-case pages; all seeds of runs with the same parameters (but for the
+seed) give the statistics; runs of other studies in DIR are left out.
 
 example:
   ngt-fullcar report .ngt_cache/runs --out results
 """
+
+
+def _study_key(run) -> str:
+    import json
+    p = json.loads(json.dumps(run.summary["params"]))
+    p["run"].pop("seed", None)
+    return json.dumps(p, sort_keys=True)
 
 
 def register(sub) -> None:
@@ -40,6 +48,9 @@ def main(args) -> int:
     with_series = [r for r in runs if r.series]
     seeds = sorted({r.summary["seed"] for r in (with_series or runs)})
     report_seed = seeds[0]
+    # one study only: the runs whose parameters equal the table seed's, but for the seed
+    ref = next(r for r in (with_series or runs) if r.summary["seed"] == report_seed)
+    runs = [r for r in runs if _study_key(r) == _study_key(ref)]
     modes = sorted({r.summary["fda"] for r in runs} - {"none"}) or ["native"]
     analysis = analyse([None] * len(runs), runs, modes, report_seed)
     s0 = runs[0].summary

@@ -69,7 +69,10 @@ class Builder:
             mass=mass, inertia=[i_roll, i_pitch, i_yaw, 0, 0, 0], nodeNumber=node))
         for k, name in enumerate(("x", "y", "z", "roll", "pitch", "yaw")):
             if name not in free:
-                self.hold(node, k)
+                # x and y carry no force in this vertical model (z-only force elements and
+                # loads, body reference at the centre of mass): they stay exactly zero
+                # without a constraint, which saves 22 of the 41 constraint equations
+                self.hold(node, k, constrain=name not in ("x", "y"))
         if gravity:
             mm = self.mbs.AddMarker(MarkerBodyMass(bodyNumber=body))
             self.mbs.AddLoad(LoadMassProportional(markerNumber=mm, loadVector=[0, 0, -G_ACC]))
@@ -86,9 +89,15 @@ class Builder:
             self.mbs.AddLoad(LoadCoordinate(markerNumber=mc, load=-mass * G_ACC))
         return body, node
 
-    def hold(self, node: int, coordinate: int) -> int:
-        """Fix one node coordinate at its reference value (coordinate constraint)."""
+    def hold(self, node: int, coordinate: int, constrain: bool = True) -> int:
+        """Fix one node coordinate at its reference value (coordinate constraint).
+
+        ``constrain=False`` only records it as held (for the eigen analysis), for a
+        coordinate on which no force acts. Returns the constraint index, or -1.
+        """
         self.held.append((node, coordinate))
+        if not constrain:
+            return -1
         m = self.mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
         return self.mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[self._ground_coord_marker, m]))
 
@@ -154,6 +163,10 @@ def simulation_settings(step: float, end_time: float, spectral_radius: float,
     # preloads reaches 1e-6 there, so a tighter absolute goal can never be met at rest
     ti.newton.absoluteTolerance = 1e-4
     ti.newton.useModifiedNewton = modified_newton
+    # update the Jacobian when modified Newton contracts worse than 0.01 per iteration: the
+    # tangent of the quadratic FDA damper (2 C_q |v|) dominates the plunger rows and changes
+    # all the time; with the default 0.5 the stale Jacobian costs ~6 iterations per step
+    ti.newton.modifiedNewtonContractivity = 0.01
     ti.adaptiveStep = False  # a fixed grid keeps the sampled track exact and the output uniform
     ss.parallel.numberOfThreads = 1  # 2 threads gave wrong results with symbolic user functions
     ss.solution.file.write = False
