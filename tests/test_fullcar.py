@@ -7,7 +7,6 @@ halving of the solver.
 """
 
 import numpy as np
-import pytest
 from numpy.testing import assert_allclose
 
 from ngt_fullcar import linear

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 from pathlib import Path
 
 HELP = """\
@@ -40,7 +39,6 @@ def add_run_options(p: argparse.ArgumentParser) -> None:
 
 def params_from_args(args):
     """ModelParams and an FDA override from the common options."""
-    from ..fda import FDAParams
     from ..parameters import ModelParams, load_toml
     params = ModelParams()
     fda_over = None

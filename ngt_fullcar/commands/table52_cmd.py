@@ -50,7 +50,6 @@ def register(sub) -> None:
 
 
 def main(args) -> int:
-    from ..parameters import ModelParams
     from ..studies.table52 import run_table52
     args.seed = args.first_seed
     params, _ = params_from_args(args)

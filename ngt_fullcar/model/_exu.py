@@ -12,6 +12,7 @@ import itertools
 from dataclasses import dataclass, field
 
 import exudyn as exu
+from exudyn.advancedUtilities import CreateSymbolicUserFunction
 import numpy as np
 from exudyn.itemInterface import (LoadCoordinate, LoadMassProportional, MarkerBodyMass,
                                   MarkerBodyPosition, MarkerNodeCoordinate, MarkerNodePosition,
@@ -145,6 +146,34 @@ class Builder:
     def stored(self, name: str) -> np.ndarray:
         """Stored sensor data: column 0 time, then the components."""
         return np.asarray(self.mbs.GetSensorStoredData(self.sensors[name]))
+
+
+def displacement_input_law(b: Builder, var: str, rate_var: str | None, symbolic: bool):
+    """Spring force with the input displacement ``var`` (rail height, road profile) in series.
+
+    Marker 0 is the rail (sleeper) point, marker 1 the wheel point. Exudyn passes
+    ``displacement`` = p1 - p0 - offset, so the built-in law is f = k d + c d';
+    a rail raised by w compresses the spring by w: f = k (d - w) + c (d' - w').
+    """
+    if symbolic:
+        def uf(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+            w = ESYM.variables.Get(var)
+            fz = stiffness[2] * (displacement[2] - w)
+            if rate_var is not None:
+                fz = fz + damping[2] * (velocity[2] - ESYM.variables.Get(rate_var))
+            return [0, 0, fz]
+        func = CreateSymbolicUserFunction(b.mbs, uf, "springForceUserFunction",
+                                          itemTypeName="ObjectConnectorCartesianSpringDamper")
+        b.keep_alive.append(func)
+        return func
+
+    def uf_py(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
+        w = mbs.variables[var]
+        fz = stiffness[2] * (displacement[2] - w)
+        if rate_var is not None:
+            fz += damping[2] * (velocity[2] - mbs.variables[rate_var])
+        return [0.0, 0.0, fz]
+    return uf_py
 
 
 def simulation_settings(step: float, end_time: float, spectral_radius: float,

@@ -55,7 +55,7 @@ from exudyn.itemInterface import MarkerNodeCoordinate, ObjectConnectorCoordinate
 from .. import linear
 from ..fda import FDAParams, preset
 from ..parameters import G_ACC, ContactParams, ParameterError, TrackModelParams, check_choice
-from ._exu import ESYM, OVT, Builder, simulation_settings, unique_prefix
+from ._exu import ESYM, OVT, Builder, displacement_input_law, simulation_settings, unique_prefix
 from .fda_native import NativeFDA, add_native_fda
 
 CARS = ("road", "mb1", "ngt")
@@ -171,23 +171,7 @@ def _input_law(b: Builder, var: str, rate_var: str | None, symbolic: bool, kind:
             return mbs.variables[var]
         return uf_py
 
-    if symbolic:
-        def uf(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
-            fz = stiffness[2] * (displacement[2] - ESYM.variables.Get(var))
-            if rate_var is not None:
-                fz = fz + damping[2] * (velocity[2] - ESYM.variables.Get(rate_var))
-            return [0, 0, fz]
-        func = CreateSymbolicUserFunction(b.mbs, uf, "springForceUserFunction",
-                                          itemTypeName="ObjectConnectorCartesianSpringDamper")
-        b.keep_alive.append(func)
-        return func
-
-    def uf_py(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
-        fz = stiffness[2] * (displacement[2] - mbs.variables[var])
-        if rate_var is not None:
-            fz += damping[2] * (velocity[2] - mbs.variables[rate_var])
-        return [0.0, 0.0, fz]
-    return uf_py
+    return displacement_input_law(b, var, rate_var, symbolic)
 
 
 def build_quarter_car(car: str = "ngt", fda: str | FDAParams | None = None, *,

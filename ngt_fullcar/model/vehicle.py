@@ -28,12 +28,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import numpy as np
-from exudyn.advancedUtilities import CreateSymbolicUserFunction
 
 from ..fda import FDAParams
 from ..parameters import G_ACC, ModelParams
-from ._exu import ESYM, OVT, Builder, unique_prefix
+from ._exu import ESYM, OVT, Builder, displacement_input_law, unique_prefix
 from .fda_native import add_native_fda
 
 # Reference heights of the body centres of mass [m]. [A] Every marker lies at the
@@ -95,34 +93,6 @@ class FullCarModel:
     @property
     def sc(self):
         return self.builder.sc
-
-
-def contact_user_function(b: Builder, var: str, rate_var: str | None, symbolic: bool):
-    """Contact force with the rail height ``var`` as a displacement input.
-
-    Marker 0 is the rail (sleeper) point, marker 1 the wheel point. Exudyn passes
-    ``displacement`` = p1 - p0 - offset, so the built-in law is f = k d + c d';
-    a rail raised by w compresses the spring by w: f = k (d - w) + c (d' - w').
-    """
-    if symbolic:
-        def uf(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
-            w = ESYM.variables.Get(var)
-            fz = stiffness[2] * (displacement[2] - w)
-            if rate_var is not None:
-                fz = fz + damping[2] * (velocity[2] - ESYM.variables.Get(rate_var))
-            return [0, 0, fz]
-        func = CreateSymbolicUserFunction(b.mbs, uf, "springForceUserFunction",
-                                          itemTypeName="ObjectConnectorCartesianSpringDamper")
-        b.keep_alive.append(func)
-        return func
-
-    def uf_py(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
-        w = mbs.variables[var]
-        fz = stiffness[2] * (displacement[2] - w)
-        if rate_var is not None:
-            fz += damping[2] * (velocity[2] - mbs.variables[rate_var])
-        return [0.0, 0.0, fz]
-    return uf_py
 
 
 def build_full_car(params: ModelParams, fda: FDAParams | None = None, fda_mode: str = "none",
@@ -228,7 +198,7 @@ def build_full_car(params: ModelParams, fda: FDAParams | None = None, fda_mode: 
                     mbs.variables[name] = 0.0
             model.var_names.append(var)
             model.rate_names.append(rate_var)
-            uf = contact_user_function(b, var, rate_var, symbolic)
+            uf = displacement_input_law(b, var, rate_var, symbolic)
             m_rail = b.point(sl, [0, sy * bc, 0])
             m_wheel = b.point(ws, [0, sy * bc, 0])
             co = b.vertical_spring(m_rail, m_wheel, ct.k_contact, ct.c_contact, loads.contact,

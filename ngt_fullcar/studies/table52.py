@@ -174,9 +174,9 @@ def write_tables(out: Path, analysis: dict, meta: dict) -> None:
     atomic_write_text(out / "table_5_2.csv", buf.getvalue())
     atomic_write_json(out / "table_5_2.json", {"meta": meta, **analysis})
     # Markdown
-    md = [f"# Table 5.2 reproduced: rms car-body vertical acceleration and Wz",
+    md = ["# Table 5.2 reproduced: rms car-body vertical acceleration and Wz",
           "",
-          f"Written by `scenarios/table_5_2.py` (`ngt-fullcar table52`); do not edit by hand.",
+          "Written by `scenarios/table_5_2.py` (`ngt-fullcar table52`); do not edit by hand.",
           "",
           f"- speed {meta['speed_kmh']:.0f} km/h, {meta['duration_s']:.0f} s simulated, "
           f"evaluation over the last {100 * meta['eval_fraction']:.0f} % of the run; step "
