@@ -38,6 +38,8 @@ import sys
 import time
 from pathlib import Path
 
+from .parameters import check_choice
+
 SETUPS = ("baseline", "native", "fmu")
 IVP = "solve_ivp"
 #: issue 7 targets (2-core machine)
@@ -282,10 +284,8 @@ def run_bench(duration: float = 100.0, repeat: int = 1, setups=SETUPS,
     """Run the benchmark; returns the record written to ``results/bench.json``."""
     from .simulate import software_versions
     t_start = time.perf_counter()
-    specs = []
     for s in setups:
-        if s not in SETUPS:
-            raise ValueError(f"unknown setup {s!r} (known: {', '.join(SETUPS)})")
+        check_choice("setup", s, SETUPS)
     fmu = _resolve_fmu(fmu_path) if "fmu" in setups else None
     runs = {s: [] for s in setups}
     for k in range(repeat):
