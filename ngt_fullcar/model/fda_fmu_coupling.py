@@ -43,11 +43,11 @@ from ..fda import FDAParams
 from ._exu import ESYM, unique_prefix
 
 
-def point_kinematics(q, qd, qdd, px: float, py: float):
-    """Vertical position, velocity, acceleration of a body point at local (px, py, 0).
+def body_kinematics(q, qd, qdd):
+    """Terms of a Tait-Bryan body (yaw held) that map a local (px, py, 0) to its z motion.
 
-    The body is a Tait-Bryan xyz node with yaw held at zero: z_p = z - px cos(phi)
-    sin(theta) + py sin(phi), with (z, phi, theta) = q[2:5] (displacements).
+    Returns (z, zd, zdd, f, fd, fdd, g, gd, gdd) with z_p = z - px f + py g, where
+    f = cos(phi) sin(theta), g = sin(phi) and (z, phi, theta) = q[2:5].
     """
     z, ph, th = q[2], q[3], q[4]
     zd, phd, thd = qd[2], qd[3], qd[4]
@@ -57,7 +57,16 @@ def point_kinematics(q, qd, qdd, px: float, py: float):
     fd = -sp * st * phd + cp * ct * thd
     fdd = (-cp * st * (phd * phd + thd * thd) - 2 * sp * ct * phd * thd
            - sp * st * phdd + cp * ct * thdd)
-    g, gd, gdd = sp, cp * phd, -sp * phd * phd + cp * phdd
+    return z, zd, zdd, f, fd, fdd, sp, cp * phd, -sp * phd * phd + cp * phdd
+
+
+def point_kinematics(q, qd, qdd, px: float, py: float):
+    """Vertical position, velocity, acceleration of a body point at local (px, py, 0).
+
+    The body is a Tait-Bryan xyz node with yaw held at zero: z_p = z - px cos(phi)
+    sin(theta) + py sin(phi), with (z, phi, theta) = q[2:5] (displacements).
+    """
+    z, zd, zdd, f, fd, fdd, g, gd, gdd = body_kinematics(q, qd, qdd)
     return (z - px * f + py * g, zd - px * fd + py * gd, zdd - px * fdd + py * gdd)
 
 
@@ -101,11 +110,19 @@ class AttachmentPoint:
         self.rigid = px is not None
         self.index = -1
 
-    def read(self, q, qd, qdd):
+    def read(self, q, qd, qdd, cache: dict | None = None):
+        """(z, z', z'') of the point; ``cache`` shares the body terms between points."""
         i = self.index
-        if self.rigid:
-            return point_kinematics(q[i:i + 6], qd[i:i + 6], qdd[i:i + 6], self.px, self.py)
-        return q[i], qd[i], qdd[i]
+        if not self.rigid:
+            return q[i], qd[i], qdd[i]
+        k = cache.get(i) if cache is not None else None
+        if k is None:
+            k = body_kinematics(q[i:i + 6], qd[i:i + 6], qdd[i:i + 6])
+            if cache is not None:
+                cache[i] = k
+        z, zd, zdd, f, fd, fdd, g, gd, gdd = k
+        px, py = self.px, self.py
+        return z - px * f + py * g, zd - px * fd + py * gd, zdd - px * fdd + py * gdd
 
 
 class FmuCoupling:
@@ -154,9 +171,10 @@ class FmuCoupling:
         sd = self.mbs.systemData
         q, qd, qdd = sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t(), sd.GetODE2Coordinates_tt()
         u = self.inputs
+        cache = {}  # the trigonometry once per body, not once per point
         for k, (car, bogie) in enumerate(self.points):
-            zc, vc, ac = car.read(q, qd, qdd)
-            zb, vb, ab = bogie.read(q, qd, qdd)
+            zc, vc, ac = car.read(q, qd, qdd, cache)
+            zb, vb, ab = bogie.read(q, qd, qdd, cache)
             u[k, 0], u[k, 1], u[k, 2], u[k, 3], u[k, 4] = zc, vc, ac, zb, vb
             self.rates[k, 1] = ab
         return u
