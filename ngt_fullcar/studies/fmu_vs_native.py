@@ -174,6 +174,16 @@ def run_fmu_vs_native(out: str | Path = "results", params: ModelParams | None = 
     return doc
 
 
+def _bench_ratio(path: Path = Path("results") / "bench.json") -> str:
+    """' (FMU/native x.xx for case 2)' from a stored benchmark, or ''."""
+    import json
+    try:
+        st = json.loads(path.read_text())["setups"]
+        return f" (FMU/native {st['fmu']['wall_s_median'] / st['native']['wall_s_median']:.2f} for case 2)"
+    except (OSError, KeyError, ValueError, ZeroDivisionError):
+        return ""
+
+
 def _e(x) -> str:
     return "-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else f"{x:.2e}"
 
@@ -207,7 +217,10 @@ def format_markdown(doc: dict, params: ModelParams) -> str:
                      f"{_e(r['reduction_diff_pp'])} | {_e(r['nrms_acc'])} | {_e(r['nrms_s_rel'])} | "
                      f"{r['wall_native_s']:.1f} | {r['wall_fmu_s']:.1f} | "
                      f"{r['wall_ratio_fmu_native']:.2f} | {'yes' if passes(r) else 'NO'} |")
-    lines += ["", f"All pass: {'yes' if doc['all_pass'] else 'NO'}.", "",
+    lines += ["", "Wall times are those of the stored runs, which ran two at a time beside other "
+              "jobs; the benchmark (`ngt-fullcar bench`, results/bench.json) times the setups on "
+              "an idle machine" + _bench_ratio() + ".", "",
+              f"All pass: {'yes' if doc['all_pass'] else 'NO'}.", "",
               "Software: " + ", ".join(f"{k} {v}" for k, v in doc["software"].items()
                                        if k != "platform"), ""]
     return "\n".join(lines)
