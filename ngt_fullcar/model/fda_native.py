@@ -86,7 +86,8 @@ def add_native_fda(b: Builder, car_body: int, car_local, car_global, bogie_body:
     car_global, bogie_global : sequence of 3 floats
         The same points in the initial configuration, global [m]; the follower
         node must start exactly there (generalized-alpha does not project an
-        initial constraint violation).
+        initial constraint violation). For a body that starts rotated or moving,
+        pass the exactly rotated point and set the follower's initial velocity.
     fda : FDAParams
     symbolic : bool
         Symbolic (C++) user function for the damper, else a Python callback.
