@@ -371,18 +371,18 @@ def format_table(rec: dict) -> str:
              f"(exudyn module: {next(iter(rec['setups'].values()), {}).get('exudyn_module', '?')})",
              f"{'setup':10s} {'wall s':>8s} {'RTF':>7s} {'CPU s':>7s} {'peak MB':>8s} "
              f"{'Newton/step':>11s}   split build/track/solve/post [s]"]
-    for s, v in rec["setups"].items():
+    def split(v):
         sp = v["split_s_median"]
+        return f"{sp['build']:.2f} / {sp['track']:.2f} / {sp['solve']:.2f} / {sp['post']:.2f}"
+
+    for s, v in rec["setups"].items():
         lines.append(f"{s:10s} {v['wall_s_median']:8.2f} {v['rtf_median']:7.2f} "
                      f"{v['cpu_s_median']:7.2f} {v['peak_rss_mb']:8.0f} "
-                     f"{v.get('newton_per_step', float('nan')):11.2f}   "
-                     f"{sp['build']:.2f} / {sp['track']:.2f} / {sp['solve']:.2f} / {sp['post']:.2f}")
+                     f"{v.get('newton_per_step', float('nan')):11.2f}   {split(v)}")
     if "solve_ivp" in rec:
         v = rec["solve_ivp"]
-        sp = v["split_s_median"]
         lines.append(f"{'solve_ivp':10s} {v['wall_s_median']:8.2f} {v['rtf_median']:7.3f} "
-                     f"{v['cpu_s_median']:7.2f} {v['peak_rss_mb']:8.0f} {'-':>11s}   "
-                     f"{sp['build']:.2f} / {sp['track']:.2f} / {sp['solve']:.2f} / {sp['post']:.2f}"
+                     f"{v['cpu_s_median']:7.2f} {v['peak_rss_mb']:8.0f} {'-':>11s}   {split(v)}"
                      f"   ({v['method']}, {v['duration_s']:g} s simulated)")
         if "rtf_ratio_exudyn_baseline_over_ivp" in v:
             lines.append(f"Exudyn baseline is {v['rtf_ratio_exudyn_baseline_over_ivp']:.1f} x faster "

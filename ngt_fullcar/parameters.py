@@ -470,19 +470,26 @@ class ModelParams(_Params):
     run: RunSettings = field(default_factory=RunSettings)
 
 
-def load_toml(path: str | Path, base: ModelParams | None = None) -> ModelParams:
-    """Read a TOML file of overrides onto ``base`` (default: the embedded defaults).
-
-    Tables are ``[vehicle]``, ``[track_model]``, ``[contact]``, ``[track]``,
-    ``[solver]``, ``[run]``. An FDA table ``[fda]`` is read by :mod:`ngt_fullcar.fda`.
-    """
+def read_toml(path: str | Path) -> dict:
+    """The tables of a TOML file, with a one-line error for a missing or invalid file."""
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text())
+        return tomllib.loads(path.read_text())
     except FileNotFoundError:
         raise ParameterError(f"params file {str(path)!r} does not exist") from None
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError(f"params file {str(path)!r} is not valid TOML: {exc}") from None
+
+
+def load_toml(path: str | Path, base: ModelParams | None = None,
+              data: dict | None = None) -> ModelParams:
+    """Read a TOML file of overrides onto ``base`` (default: the embedded defaults).
+
+    Tables are ``[vehicle]``, ``[track_model]``, ``[contact]``, ``[track]``,
+    ``[solver]``, ``[run]``. An FDA table ``[fda]`` is read by :mod:`ngt_fullcar.fda`.
+    ``data`` passes tables already read with :func:`read_toml`.
+    """
+    data = dict(read_toml(path) if data is None else data)
     data.pop("fda", None)
     return ModelParams.from_dict(data, base)
 

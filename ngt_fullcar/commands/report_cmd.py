@@ -52,7 +52,7 @@ def main(args) -> int:
     ref = next(r for r in (with_series or runs) if r.summary["seed"] == report_seed)
     runs = [r for r in runs if _study_key(r) == _study_key(ref)]
     modes = sorted({r.summary["fda"] for r in runs} - {"none"}) or ["native"]
-    analysis = analyse([None] * len(runs), runs, modes, report_seed)
+    analysis = analyse(runs, modes, report_seed)
     s0 = runs[0].summary
     p = s0["params"]
     meta = {"speed_kmh": s0["speed_kmh"], "duration_s": s0["duration_s"],

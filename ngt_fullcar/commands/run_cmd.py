@@ -39,13 +39,12 @@ def add_run_options(p: argparse.ArgumentParser) -> None:
 
 def params_from_args(args):
     """ModelParams and an FDA override from the common options."""
-    from ..parameters import ModelParams, load_toml
+    from ..parameters import ModelParams, load_toml, read_toml
     params = ModelParams()
     fda_over = None
     if getattr(args, "params", None):
-        params = load_toml(args.params)
-        import tomllib
-        data = tomllib.loads(Path(args.params).read_text())
+        data = read_toml(args.params)
+        params = load_toml(args.params, data=data)
         fda_over = data.get("fda")
     run = {}
     if args.speed_kmh is not None:

@@ -176,6 +176,18 @@ def displacement_input_law(b: Builder, var: str, rate_var: str | None, symbolic:
     return uf_py
 
 
+class BuiltModel:
+    """Mixin for a built model holding a ``builder``: its Exudyn system at hand."""
+
+    @property
+    def mbs(self):
+        return self.builder.mbs
+
+    @property
+    def sc(self):
+        return self.builder.sc
+
+
 def simulation_settings(step: float, end_time: float, spectral_radius: float,
                         newton_rel_tol: float, modified_newton: bool,
                         output_period: float) -> exu.SimulationSettings:

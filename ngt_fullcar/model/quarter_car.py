@@ -55,7 +55,7 @@ from exudyn.itemInterface import MarkerNodeCoordinate, ObjectConnectorCoordinate
 from .. import linear
 from ..fda import FDAParams, preset
 from ..parameters import G_ACC, ContactParams, ParameterError, TrackModelParams, check_choice
-from ._exu import ESYM, OVT, Builder, displacement_input_law, simulation_settings, unique_prefix
+from ._exu import ESYM, OVT, Builder, BuiltModel, displacement_input_law, simulation_settings, unique_prefix
 from .fda_native import NativeFDA, add_native_fda
 
 CARS = ("road", "mb1", "ngt")
@@ -90,7 +90,7 @@ def resolve_fda(car: str, fda: str | FDAParams | None) -> FDAParams | None:
 
 
 @dataclass
-class QuarterCarModel:
+class QuarterCarModel(BuiltModel):
     """A built quarter car: the Exudyn system and what a run needs to drive and read it."""
 
     builder: Builder
@@ -114,14 +114,6 @@ class QuarterCarModel:
     #: contact stiffness [N/m] and damping [N s/m] per wheel (contact="spring")
     k_contact: float = 0.0
     c_contact: float = 0.0
-
-    @property
-    def mbs(self):
-        return self.builder.mbs
-
-    @property
-    def sc(self):
-        return self.builder.sc
 
     def set_input(self, u: float, du: float = 0.0) -> None:
         """Write the input (and its rate) into the variables the contact law reads."""

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 
 from ..fda import FDAParams
 from ..parameters import G_ACC, ModelParams
-from ._exu import ESYM, OVT, Builder, displacement_input_law, unique_prefix
+from ._exu import ESYM, OVT, Builder, BuiltModel, displacement_input_law, unique_prefix
 from .fda_native import add_native_fda
 
 # Reference heights of the body centres of mass [m]. [A] Every marker lies at the
@@ -70,7 +70,7 @@ class StaticLoads:
 
 
 @dataclass
-class FullCarModel:
+class FullCarModel(BuiltModel):
     """A built full car: the Exudyn system and what a run needs to drive and read it."""
 
     builder: Builder
@@ -85,14 +85,6 @@ class FullCarModel:
     fdas: list = field(default_factory=list)
     loads: StaticLoads | None = None
     fmu_vars: list = field(default_factory=list)    # per FDA: (car load, bogie load) variables
-
-    @property
-    def mbs(self):
-        return self.builder.mbs
-
-    @property
-    def sc(self):
-        return self.builder.sc
 
 
 def build_full_car(params: ModelParams, fda: FDAParams | None = None, fda_mode: str = "none",

@@ -19,6 +19,7 @@ import numpy as np
 from ..io import atomic_write_json, atomic_write_text
 from ..parameters import ModelParams
 from ..simulate import CASES, POSITIONS
+from ..stats import reduction
 from ..sweep import Cache, Task, run_tasks
 
 LIMITS = {"rms_rel": 5e-3, "wz_abs": 0.01, "reduction_pp": 0.2, "nrms": 0.02}
@@ -101,7 +102,7 @@ def quarter_car_pairs(car: str = "ngt", variants=("case1", "case2", "case3", "ca
         _, a_f, s_f = quarter_car_fmu_run(car, fda, u, step, fmu_path)
         rn = float(np.sqrt(np.mean(a_n[mask] ** 2)))
         rf = float(np.sqrt(np.mean(a_f[mask] ** 2)))
-        red_n, red_f = 100 * (rms0 - rn) / rms0, 100 * (rms0 - rf) / rms0
+        red_n, red_f = reduction(rms0, rn), reduction(rms0, rf)
         rows.append({"model": f"quarter car {car}, FDA {variant}", "duration_s": duration,
                      "seed": seed, "speed_kmh": exc.speed * 3.6, "psd": exc.psd,
                      "band_m": [exc.lambda_min, exc.lambda_max], "rms_baseline": rms0,
@@ -140,7 +141,8 @@ def full_car_pairs(params: ModelParams, cache_dir, jobs=None, fmu_path=None,
             row[f"rms_rel_diff_{p}"] = abs(sf["rms_acc_z_m_s2"][p] / sn["rms_acc_z_m_s2"][p] - 1)
             row[f"wz_abs_diff_{p}"] = abs(sf["wz"][p] - sn["wz"][p])
             rb = base["rms_acc_z_m_s2"][p]
-            row[f"reduction_diff_pp_{p}"] = abs(100 * (sn["rms_acc_z_m_s2"][p] - sf["rms_acc_z_m_s2"][p]) / rb)
+            row[f"reduction_diff_pp_{p}"] = abs(reduction(rb, sf["rms_acc_z_m_s2"][p])
+                                                - reduction(rb, sn["rms_acc_z_m_s2"][p]))
             row[f"nrms_acc_{p}"] = nrms(nat.series[f"acc_z_{p}"][mask], fmu.series[f"acc_z_{p}"][mask])
         row["nrms_s_rel"] = nrms(nat.series["fda_s_rel"][mask], fmu.series["fda_s_rel"][mask])
         row["rms_rel_diff"] = max(row[f"rms_rel_diff_{p}"] for p in POSITIONS)

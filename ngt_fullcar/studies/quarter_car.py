@@ -63,6 +63,7 @@ from ..fda import FDAParams, preset
 from ..io import atomic_write_json, atomic_write_text
 from ..parameters import ParameterError, check_choice, check_positive
 from ..simulate import raised_cosine, software_versions
+from ..stats import mean_ci95
 from ..track.irregularities import check_seed
 from ..track.psd import german_psd
 
@@ -375,13 +376,8 @@ def run_all(tasks, workers: int = 2) -> list[dict]:
 
 
 def _ci95(x) -> tuple[float, float, float]:
-    """Mean and the 95 % Student-t confidence interval of the mean."""
-    from scipy.stats import t as student_t
-    x = np.asarray(x, float)
-    m = float(x.mean())
-    if x.size < 2:
-        return m, float("nan"), float("nan")
-    h = float(student_t.ppf(0.975, x.size - 1) * x.std(ddof=1) / math.sqrt(x.size))
+    """Mean and the bounds of the 95 % Student-t confidence interval of the mean."""
+    m, h, _ = mean_ci95(x)
     return m, m - h, m + h
 
 

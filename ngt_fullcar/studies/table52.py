@@ -17,11 +17,10 @@ import io
 import math
 from pathlib import Path
 
-import numpy as np
-
 from ..io import atomic_write_json, atomic_write_text
 from ..parameters import ModelParams, ParameterError
 from ..simulate import CASES, POSITIONS, TABLE_POSITION
+from ..stats import mean_ci95 as mean_ci, reduction
 from ..sweep import Cache, Task, run_tasks
 
 #: the study's Table 5.2 (REFERENCE.md section 7): rms acc z [m/s^2], Wz, reduction [%]
@@ -30,22 +29,6 @@ STUDY = {"baseline": (0.1778, 1.72, None), "case1": (0.1729, 1.70, 2.74),
          "case4": (0.1703, 1.68, 4.22), "case5": (0.1656, 1.66, 6.86)}
 #: the study's ranking of the reductions: 5 > 2 > 4 > 3 ~ 1
 STUDY_RANKING = ("case5", "case2", "case4", "case3", "case1")
-
-
-def t_quantile_975(dof: int) -> float:
-    """Two-sided 95 % Student-t quantile."""
-    from scipy.stats import t
-    return float(t.ppf(0.975, dof))
-
-
-def mean_ci(x) -> tuple[float, float, float]:
-    """Mean and half-width of the 95 % confidence interval (nan for one sample)."""
-    x = np.asarray(x, dtype=float)
-    m = float(x.mean())
-    if x.size < 2:
-        return m, float("nan"), float(x.std())
-    s = float(x.std(ddof=1))
-    return m, t_quantile_975(x.size - 1) * s / math.sqrt(x.size), s
 
 
 def build_tasks(params: ModelParams, seeds: list[int], modes: list[str],
@@ -64,14 +47,10 @@ def build_tasks(params: ModelParams, seeds: list[int], modes: list[str],
     return tasks
 
 
-def reduction(base: float, val: float) -> float:
-    return 100.0 * (base - val) / base
-
-
-def analyse(tasks: list[Task], results, modes: list[str], report_seed: int) -> dict:
+def analyse(results, modes: list[str], report_seed: int) -> dict:
     """Rows of the table and the Monte-Carlo statistics."""
     by = {}
-    for t, r in zip(tasks, results):
+    for r in results:
         if r is None:
             continue
         s = r.summary
@@ -261,7 +240,7 @@ def run_table52(out: str | Path = "results", seeds: int = 10, speed_kmh: float =
     tasks = build_tasks(params, seed_list, list(modes), fmu_path, report_seed, mc)
     cache = Cache(cache_dir)
     results = run_tasks(tasks, cache, jobs=jobs, scheduler=scheduler, progress=progress)
-    analysis = analyse(tasks, results, list(modes), report_seed)
+    analysis = analyse(results, list(modes), report_seed)
     tr = params.track
     meta = {"speed_kmh": speed_kmh, "duration_s": duration_s,
             "eval_fraction": params.run.eval_fraction, "step_s": params.solver.step,
