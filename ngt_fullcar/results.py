@@ -29,7 +29,7 @@ from .render import markdown as md_
 from .render import quarter_car as r_quarter
 from .render import sensitivity as r_sens
 from .render import table52 as r_t52
-from .runner import Runner, check_writable
+from .runner import Cache, Runner, check_writable
 from .studies import (band_sensitivity, design_method, fda_variants, flexible_sensitivity,
                       fmu_vs_native, optimization, quarter_car, sensitivity, table52)
 from .studies.base import Result
@@ -168,6 +168,35 @@ STEPS: list[tuple[str, str, Callable]] = [
 ]
 STEP_NAMES = tuple(s[0] for s in STEPS)
 
+#: the JSON file of each step whose ``meta`` names the command that wrote it
+STEP_JSON = {"quarter": "quarter_car_tables.json", "design": "design_method.json",
+             "table52": "table_5_2.json", "table52_flexible": "table_5_2_flexible.json",
+             "flexible": "flexible_sensitivity.json", "sensitivity": "sensitivity_linear.json",
+             "fmu_vs_native": "fmu_vs_native.json", "band": "band_sensitivity.json",
+             "variants": "fda_variants.json", "optimize": "optimization/verified.json",
+             "bench": "bench.json"}
+
+
+def entry_from_files(out: Path, name: str, what: str) -> dict | None:
+    """A manifest entry for a step of an earlier run, read from the step's own JSON.
+
+    Used when ``MANIFEST.json`` has no entry for a step whose files are present (a
+    folder written by runs of single steps): the command comes from the file's
+    ``meta`` (or top-level ``command``), the wall time when the file records it.
+    """
+    path = out / STEP_JSON[name]
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+    meta = data.get("meta", {}) if isinstance(data, dict) else {}
+    command = meta.get("command", data.get("command") if isinstance(data, dict) else None)
+    if not command:
+        return None
+    wall = meta.get("wall_time_s")
+    return {"step": name, "files": what, "command": command,
+            "wall_s": round(wall) if isinstance(wall, (int, float)) else None}
+
 
 def regenerate(out: str | Path, runner: Runner, quick: bool = False, only=None,
                command: str = "ngt-fullcar results", log=print) -> list[Path]:
@@ -191,6 +220,11 @@ def regenerate(out: str | Path, runner: Runner, quick: bool = False, only=None,
             done = {r["step"]: r for r in json.loads(manifest.read_text()).get("steps", [])}
         except (ValueError, KeyError, TypeError):
             done = {}
+    for name, what, _ in STEPS:
+        if name not in only and name not in done:
+            entry = entry_from_files(out, name, what)
+            if entry:
+                done[name] = entry
     for name, what, fn in STEPS:
         if name not in only:
             continue
@@ -205,9 +239,39 @@ def regenerate(out: str | Path, runner: Runner, quick: bool = False, only=None,
     lines = ["# What is in this folder", "", md_.written_by(command), "",
              "Every file here is written by `ngt-fullcar results` (in this order; each file "
              "names the command inside it: markdown and HTML in their header, JSON in `meta`, "
-             "PNG in its `Description` metadata), except `mutation.md`/`.json` "
+             "PNG in its `Description` metadata), except `mutation*.md`/`.json` "
              "(`scenarios/mutation_score.py`).", ""]
     lines += md_.table(["step", "files", "wall time of its last run [s]", "written by"],
-                       [[r["step"], r["files"], str(r["wall_s"]), f"`{r['command']}`"] for r in steps])
+                       [[r["step"], r["files"], "-" if r.get("wall_s") is None else str(r["wall_s"]),
+                          f"`{r['command']}`"] for r in steps])
     md_.write(out / "MANIFEST.md", lines)
     return written
+
+
+#: the studies whose files ``rebuild`` re-renders from a stored result
+REBUILD_KINDS = ("table52", "fda_variants", "optimization")
+
+
+def rebuild(result_path: str | Path, out: str | Path | None = None,
+            cache: str | Path = ".ngt_cache/runs") -> tuple[list[Path], list[str]]:
+    """Re-render the study stored in ``result_path``; return (files, runs missing from cache)."""
+    result = Result.load(result_path)
+    if result.kind not in REBUILD_KINDS:
+        raise ParameterError(f"RESULT {result_path} holds a {result.kind!r} result: "
+                             f"must be one of {', '.join(REBUILD_KINDS)}")
+    here = Path(result_path).parent
+    default = here.parent if result.kind == "optimization" else here
+    out = check_writable(out or default, "--out")
+    if result.kind == "fda_variants":
+        return r_var.write(result, out), []
+    if result.kind == "optimization":
+        return r_opt.write(result, out), []
+    store, missing = Cache(cache), []
+
+    def load(key):
+        r = store.load(key, True)
+        if r is None:
+            missing.append(key)
+        return r
+
+    return r_t52.write(result, out, load), missing

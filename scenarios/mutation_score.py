@@ -1,14 +1,20 @@
 """Writes results/mutation.md and results/mutation.json: the mutation score of the test
 suite on the modules whose errors the physics tests must catch.
 
-    python scenarios/mutation_score.py [--jobs N] [--keep DIR]
+    python scenarios/mutation_score.py [--set core|coupling] [--jobs N] [--keep DIR]
 
-mutmut (``[tool.mutmut]`` in pyproject.toml) mutates ngt_fullcar/fda.py, comfort.py,
-stats.py and track/ in a scratch copy of the repository and runs, for each mutant, the
-tests of the default tier that cover the mutated function, restricted to the unit and
-physics tests of these modules (``TESTS`` below; a subset can only kill fewer mutants,
-so the score is a lower bound for the whole default tier). A mutant is killed when a
-test fails. Score = killed / (killed + survived + no tests); timeouts count as killed.
+mutmut (``[tool.mutmut]`` in pyproject.toml; ``pip install -e ".[mutation]"``) mutates,
+in a scratch copy of the repository, the modules of one set and runs, for each mutant,
+the tests of the default tier that cover the mutated function, restricted to the unit and
+physics tests of these modules (``SETS`` below; a subset can only kill fewer mutants, so
+the score is a lower bound for the whole default tier). A mutant is killed when a test
+fails. Score = killed / (killed + survived + no tests); timeouts count as killed.
+
+* ``core`` (default): fda.py, comfort.py, stats.py, track/ -> ``results/mutation.md``;
+  target 90 %.
+* ``coupling``: the Exudyn FDA element (model/fda_native.py) and the FMU coupling
+  (model/fda_fmu_coupling.py) -> ``results/mutation_coupling.md``; each mutant runs
+  Exudyn models, so this set takes hours on 2 cores; no target.
 """
 
 from __future__ import annotations
@@ -29,14 +35,30 @@ sys.path.insert(0, str(REPO))
 from ngt_fullcar.io import atomic_write_json  # noqa: E402
 from ngt_fullcar.render import markdown as md_  # noqa: E402
 
-#: the tests mutmut may run (files of the default tier)
-TESTS = ["tests/test_comfort.py", "tests/test_track.py", "tests/test_reference_values.py",
-         "tests/test_design.py", "tests/test_linear.py", "tests/test_fda_variants.py",
-         "tests/test_model_fda_native.py", "tests/test_parameters.py"]
-#: the modules the issue asks a score for
-MODULES = {"fda": "ngt_fullcar.fda", "comfort": "ngt_fullcar.comfort",
-           "stats": "ngt_fullcar.stats", "track": "ngt_fullcar.track"}
-TARGET = 0.90
+#: per set: files to mutate, modules to score (key -> module), tests mutmut may run
+#: (files of the default tier), score target, output stem under results/
+SETS = {
+    "core": dict(
+        files=["ngt_fullcar/fda.py", "ngt_fullcar/comfort.py", "ngt_fullcar/stats.py",
+               "ngt_fullcar/track/*"],
+        modules={"fda": "ngt_fullcar.fda", "comfort": "ngt_fullcar.comfort",
+                 "stats": "ngt_fullcar.stats", "track": "ngt_fullcar.track"},
+        tests=["tests/test_comfort.py", "tests/test_track.py", "tests/test_reference_values.py",
+               "tests/test_design.py", "tests/test_linear.py", "tests/test_fda_variants.py",
+               "tests/test_model_fda_native.py", "tests/test_parameters.py"],
+        target=0.90, stem="mutation"),
+    "coupling": dict(
+        files=["ngt_fullcar/model/fda_native.py", "ngt_fullcar/model/fda_fmu_coupling.py"],
+        modules={"fda element": "ngt_fullcar.model.fda_native",
+                 "fmu coupling": "ngt_fullcar.model.fda_fmu_coupling"},
+        tests=["tests/test_model_fda_native.py", "tests/test_model_fda_fmu_coupling.py",
+               "tests/test_fda_variants.py"],
+        target=None, stem="mutation_coupling"),
+}
+#: the set being scored (main() selects it)
+TESTS = SETS["core"]["tests"]
+MODULES = SETS["core"]["modules"]
+TARGET = SETS["core"]["target"]
 #: functions that run at import time (the presets of Table 5.1 and the quarter cars):
 #: mutmut switches mutants at call time, after they ran, so it cannot test them; their
 #: results are pinned value by value in tests/test_reference_values.py
@@ -66,12 +88,14 @@ def _copy(dst: Path) -> None:
             shutil.copy2(src, out)
 
 
-def _config(dst: Path) -> None:
-    """Restrict mutmut's test selection to TESTS in the scratch copy's pyproject."""
+def _config(dst: Path, files: list[str]) -> None:
+    """Set the files to mutate and restrict mutmut's tests to TESTS in the copy's pyproject."""
     p = dst / "pyproject.toml"
     text = p.read_text()
     sel = "pytest_add_cli_args_test_selection = [" + ", ".join(f'"{t}"' for t in TESTS) + "]\n"
     text = text.replace("[tool.mutmut]\n", "[tool.mutmut]\n" + sel, 1)
+    text = re.sub(r"only_mutate = \[[^\]]*\]",
+                  "only_mutate = [" + ", ".join(f'"{f}"' for f in files) + "]", text, count=1)
     p.write_text(text)
 
 
@@ -103,15 +127,24 @@ def _function(mutant: str) -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--set", default="core", choices=sorted(SETS),
+                    help="which modules to mutate (default core)")
     ap.add_argument("--jobs", type=int, default=2, help="parallel mutants (default 2)")
     ap.add_argument("--keep", default=None, metavar="DIR", help="work in DIR and keep it")
     ap.add_argument("--out", default=str(REPO / "results"), metavar="DIR")
     args = ap.parse_args(argv)
+    global TESTS, MODULES, TARGET
+    chosen = SETS[args.set]
+    TESTS, MODULES, TARGET = chosen["tests"], chosen["modules"], chosen["target"]
     work = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="ngt_mutation_"))
     if not (work / "pyproject.toml").exists():
         _copy(work)
-        _config(work)
+        _config(work, chosen["files"])
     mutmut = str(Path(sys.executable).with_name("mutmut"))
+    if not Path(mutmut).exists():
+        print(f"mutation_score: mutmut not found at {mutmut}: install it with "
+              "pip install -e '.[mutation]' (mutmut >= 3.3, < 4)", file=sys.stderr)
+        return 2
     t0 = time.time()
     subprocess.run([mutmut, "run", "--max-children", str(args.jobs)], cwd=work,
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -152,9 +185,10 @@ def main(argv=None) -> int:
         data[key] = {"killed": c["killed"], "timeout": c["timeout"], "survived": c["survived"],
                      "no_tests": c["no tests"], "equivalent": c["equivalent"],
                      "import_time": c["import time"], "score": score,
-                     "meets_target": score >= TARGET}
+                     "meets_target": None if TARGET is None else score >= TARGET}
+        met = "-" if TARGET is None else ("yes" if score >= TARGET else "no")
         rows.append([key, killed, c["survived"], c["no tests"], c["equivalent"], c["import time"],
-                     f"{100 * score:.1f} %", "yes" if score >= TARGET else "no"])
+                     f"{100 * score:.1f} %", met])
     version = subprocess.run([mutmut, "--version"], capture_output=True, text=True).stdout.strip()
     cmd = "python scenarios/mutation_score.py " + " ".join(argv if argv is not None else sys.argv[1:])
     L = ["# Mutation score of the tests", "", md_.written_by(cmd.strip()), "",
@@ -165,7 +199,8 @@ def main(argv=None) -> int:
          "(the code does the same; the patterns and reasons are listed below) and mutants of "
          "the presets built at import time (mutmut cannot switch them; "
          "tests/test_reference_values.py pins their values). "
-         f"Target {100 * TARGET:.0f} %. Wall time {wall / 60:.0f} min.", ""]
+         + (f"Target {100 * TARGET:.0f} %. " if TARGET else "No target for this set. ")
+         + f"Wall time {wall / 60:.0f} min.", ""]
     L += md_.table(["module", "killed", "survived", "no tests", "equivalent", "import time",
                     "score", "target met"], rows)
     L += ["", "Equivalent-mutant patterns:", ""] + [f"* `{a}` -> `{b}`: {why}" for a, b, why in EQUIVALENT]
@@ -181,13 +216,14 @@ def main(argv=None) -> int:
     L += md_.table(["mutant", "status", "from", "to"],
                    [[d["mutant"], d["status"], f"`{d['from'][:90]}`", f"`{d['to'][:90]}`"]
                     for d in details if d["status"] != "equivalent"])
-    atomic_write_json(out / "mutation.json", {"meta": {"command": cmd.strip(), "mutmut": version,
+    stem = chosen["stem"]
+    atomic_write_json(out / f"{stem}.json", {"meta": {"command": cmd.strip(), "mutmut": version,
                                                        "tests": TESTS, "wall_s": wall},
                                               "modules": data,
                                               "survivors": {f: v for f, v in top},
                                               "details": details})
-    md_.write(out / "mutation.md", L)
-    print(f"wrote {out / 'mutation.md'}")
+    md_.write(out / f"{stem}.md", L)
+    print(f"wrote {out / f'{stem}.md'}")
     for r in rows:
         print("  ", *r)
     if not args.keep:

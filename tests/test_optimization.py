@@ -13,6 +13,8 @@ from ngt_fullcar.errors import ParameterError
 from ngt_fullcar.fda import preset
 from ngt_fullcar.studies import optimization as O
 
+from helpers import assert_page_works, browse
+
 
 def small_config(**kw) -> O.OptimizationConfig:
     base = dict(scenarios=O.make_scenarios(((3.0, 150.0),), (440.0,)), pop_size=4, n_gen=2,
@@ -123,13 +125,19 @@ def test_search_resumes_from_its_checkpoint(tmp_path):
 
 
 @pytest.mark.slow
+@pytest.mark.browser
 def test_quick_optimization_end_to_end(tmp_path):
     from ngt_fullcar.cli import main
     assert main(["optimize", "--quick", "--jobs", "1", "--out", str(tmp_path),
                  "--cache", str(tmp_path / "cache")]) == 0
     d = tmp_path / "optimization"
-    for f in ("optimization.md", "pareto.csv", "pareto.png", "verified.json"):
+    for f in ("optimization.md", "pareto.csv", "pareto.png", "verified.json", "index.html"):
         assert (d / f).stat().st_size > 100, f
+    # the web page through the report layer: navigation, the answer, the figure, in a browser
+    page = (d / "index.html").read_text()
+    for anchor in ("answer", "method", "verified", "pareto"):
+        assert f'href="#{anchor}"' in page and f'id="{anchor}"' in page, anchor
+    assert_page_works(browse(d / "index.html"))
     v = json.loads((d / "verified.json").read_text())
     assert {s["name"] for s in v["scenarios"]} == {"3-25m@440", "3-150m@440"}
     for s in v["scenarios"]:

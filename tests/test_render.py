@@ -12,7 +12,11 @@ from ngt_fullcar.parameters import ModelParams
 from ngt_fullcar.render import fmt, html, plots
 from ngt_fullcar.render import table52 as render_t52
 from ngt_fullcar.runner import Runner
+from ngt_fullcar.render import fda_variants as render_var
 from ngt_fullcar.studies import table52
+from ngt_fullcar.studies.base import Result
+
+from helpers import assert_page_works, browse
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 
@@ -117,30 +121,40 @@ def test_report_reads_like_an_engineer_wrote_it(tiny_report):
 def test_report_in_a_real_browser(tiny_report):
     """Headless Chromium (Debian's, driven by Playwright): images load, links resolve, no errors."""
     assert CHROMIUM, "chromium is not installed (.ci/run installs it with apt-get)"
-    from playwright.sync_api import sync_playwright  # the test extra; only this test needs it
     out, _, _ = tiny_report
-    errors = []
-    with sync_playwright() as pw:
-        browser = pw.chromium.launch(executable_path=CHROMIUM, headless=True, args=[
-            "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-            "--disable-component-update", "--disable-sync", "--no-first-run"])
-        page = browser.new_page(viewport={"width": 1400, "height": 1000})
-        page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
-        page.on("pageerror", lambda e: errors.append(str(e)))
-        page.goto((out / "index.html").as_uri())
-        page.wait_for_load_state("load")
-        images = page.eval_on_selector_all("img", "els => els.map(e => [e.getAttribute('src'), "
-                                                  "e.complete, e.naturalWidth])")
-        anchors = page.eval_on_selector_all("a[href^='#']", "els => els.map(e => e.getAttribute('href'))")
-        ids = set(page.eval_on_selector_all("[id]", "els => els.map(e => e.id)"))
-        # two clicks to a case's figures: contents link, then the figure is on screen
-        page.click("nav a[href='#case4-native']")
-        visible = page.eval_on_selector("#case4-native img", "e => e.getBoundingClientRect().top")
-        page.screenshot(path=str(out / "screenshot.png"), full_page=False)
-        browser.close()
-    assert images and all(ok and w > 0 for _, ok, w in images), \
-        [src for src, ok, w in images if not (ok and w > 0)]
-    missing = [a for a in anchors if a[1:] not in ids and a != "#top"]
-    assert not missing, missing
-    assert not errors, errors
-    assert 0 <= visible < 1000, "the case's first figure is not on screen after the click"
+    # two clicks to a case's figures: contents link, then the figure is on screen
+    info = browse(out / "index.html", click="nav a[href='#case4-native']",
+                  shot=out / "screenshot.png")
+    assert_page_works(info)
+    assert 0 <= info["clicked_top"] < 1000, "the case's first figure is not on screen after the click"
+
+
+@pytest.fixture(scope="module")
+def variants_page(tmp_path_factory):
+    """The variants page rendered from the committed study result (nothing is simulated)."""
+    src = Path(__file__).resolve().parents[1] / "results" / "fda_variants.json"
+    res = Result.load(src, "fda_variants")
+    out = tmp_path_factory.mktemp("variants")
+    render_var.write(res, out)
+    return out, res
+
+
+def test_variants_page_carries_the_study_numbers(variants_page):
+    out, res = variants_page
+    page = (out / "fda_variants" / "index.html").read_text()
+    for anchor in ("summary", "reductions", "flexible", "controllers", "orifice", "model"):
+        assert f'href="#{anchor}"' in page and f'id="{anchor}"' in page, anchor
+    # every reduction of the JSON appears, formatted as mean +- CI (the markdown's cells)
+    for name in ("passive", "orifice"):
+        for band, b in res["variants"][name]["bands"].items():
+            cell = fmt.pm(b["reduction_mean_pct"], b["reduction_ci95_pct"])
+            assert f">{cell}<" in page, (name, band, cell)
+    assert '<img src="reductions.png"' in page
+    assert not re.search(r"\d\.\d{7,}", page), "a number with too many digits"
+
+
+@pytest.mark.slow
+@pytest.mark.browser
+def test_variants_page_in_a_real_browser(variants_page):
+    out, _ = variants_page
+    assert_page_works(browse(out / "fda_variants" / "index.html"))

@@ -1,51 +1,46 @@
-"""``ngt-fullcar report``: rebuild the Table 5.2 files and the comfort report from a result."""
+"""``ngt-fullcar report``: rebuild a study's files (markdown, plots, HTML) from its stored result."""
 
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
-from ..render import table52 as render
-from ..runner import Cache, check_writable
-from ..studies.base import Result
+from ..results import rebuild
 
 HELP = """\
-Rebuild table_5_2.md, .csv and the comfort report (report/index.html with its PNGs)
-from a stored Table 5.2 result (RESULT, the table_5_2.json that `ngt-fullcar table52`
-wrote) and the time series of its runs in the run cache (--cache). Nothing is
-simulated: a run missing from the cache is left out of the report and named.
+Rebuild a study's files from its stored result (RESULT) without simulating anything:
 
-example:
+  table52       (table_5_2.json): table_5_2.md, .csv and the comfort report
+                report/index.html with its PNGs; the time series come from the run
+                cache (--cache), and a run missing there is left out and named
+  fda_variants  (fda_variants.json): fda_variants.md and fda_variants/ (PNG, index.html)
+  optimization  (optimization/optimization.json): optimization/ (markdown, CSV, PNG,
+                verified.json, index.html)
+
+Use it after a change of the rendering (tables, plots, the HTML template); a change
+of the model needs the study itself (ngt-fullcar results --only STEP).
+
+examples:
   ngt-fullcar report results/table_5_2.json --out results
+  ngt-fullcar report results/fda_variants.json
+  ngt-fullcar report results/optimization/optimization.json
 """
 
-
 def register(sub) -> None:
-    p = sub.add_parser("report", help="rebuild the HTML comfort report from a stored result",
+    p = sub.add_parser("report", help="rebuild a study's markdown, plots and HTML from its result",
                        description=HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("result", metavar="RESULT", nargs="?", default="results/table_5_2.json",
-                   help="a table_5_2.json (default results/table_5_2.json)")
+                   help="a stored result: table_5_2.json, fda_variants.json or "
+                        "optimization/optimization.json (default results/table_5_2.json)")
     p.add_argument("--cache", default=".ngt_cache/runs", metavar="DIR",
-                   help="run cache with the time series (default .ngt_cache/runs)")
+                   help="run cache with the time series, for table52 (default .ngt_cache/runs)")
     p.add_argument("--out", default=None, metavar="DIR",
-                   help="where table_5_2.* and report/ go (default: beside RESULT)")
+                   help="the results folder to write into (default: the one RESULT is in)")
     p.set_defaults(func=main)
 
 
 def main(args) -> int:
-    result = Result.load(args.result, "table52")
-    cache = Cache(args.cache)
-    out = check_writable(args.out or Path(args.result).parent, "--out")
-    missing = []
-
-    def load(key):
-        r = cache.load(key, True)
-        if r is None:
-            missing.append(key)
-        return r
-
-    files = render.write(result, out, load)
+    files, missing = rebuild(args.result, args.out, args.cache)
     if missing:
         print(f"warning: {len(missing)} run(s) not in {args.cache} (left out): {', '.join(missing)}")
-    print(f"wrote {files[-1]} and {out / 'table_5_2.md'}")
+    print(f"wrote {len(files)} files: " + ", ".join(str(f) for f in files[-3:]))
     return 0

@@ -1,4 +1,4 @@
-"""The robust optimization: optimization.md, pareto.csv, pareto.png and verified.json."""
+"""The robust optimization: optimization.md, pareto.csv, pareto.png, verified.json, index.html."""
 
 from __future__ import annotations
 
@@ -13,6 +13,7 @@ from ..studies.base import finite
 from . import fmt
 from . import markdown as md_
 from . import plots
+from .html import figure, section, table, text, write_page
 
 
 def _json(path: Path, obj) -> Path:
@@ -72,41 +73,42 @@ def _plot(result, path: Path, command: str) -> Path:
     return plots.save(fig, path, command)
 
 
-def write(result, out: str | Path) -> list[Path]:
-    """Write ``out/optimization/`` (the four files)."""
-    out = Path(out) / "optimization"
+def _intro(result) -> str:
     meta = result.meta
-    cmd = meta["command"]
     scen = [s["name"] for s in result["scenarios"]]
-    L = ["# Robust multi-objective FDA design", "", md_.written_by(cmd), "",
-         f"NSGA-II (pymoo) on the quasi-linear full car: {result['search']['n_evals']} designs "
-         f"evaluated ({result['search']['pop_size']} x {result['search']['n_gen']} generations), "
-         f"objectives = {meta['robust']} case over {len(scen)} scenarios ({', '.join(scen)}) of "
-         "the rms ratios to the conventional car. Constraints: "
-         f"{meta['stroke_sigmas']:g} sigma stroke <= S/2, {meta['stroke_sigmas']:g} sigma "
-         f"plunger force <= {meta['plunger_force_max_N']:g} N. Verified in the time domain "
-         f"({meta['duration_s']:g} s runs on Test Track 3, {len(meta['verify_seeds'])} seeds per "
-         "scenario, common random numbers, centre floor, 95 % Student-t interval) on the dynamic "
-         "floor acceleration: the quasi-static response to the track's design geometry, which "
-         "no FDA changes, is taken out, as the quasi-linear model has none.", "",
-         "Bounds: " + ", ".join(f"{k} [{fmt.num(v[0], 3)}, {fmt.num(v[1], 3)}]"
-                                for k, v in meta["bounds"].items()) + ".", ""]
-    ev = result["designs"] + result["table51"]
+    return (f"NSGA-II (pymoo) on the quasi-linear full car: {result['search']['n_evals']} designs "
+            f"evaluated ({result['search']['pop_size']} x {result['search']['n_gen']} generations), "
+            f"objectives = {meta['robust']} case over {len(scen)} scenarios ({', '.join(scen)}) of "
+            "the rms ratios to the conventional car. Constraints: "
+            f"{meta['stroke_sigmas']:g} sigma stroke <= S/2, {meta['stroke_sigmas']:g} sigma "
+            f"plunger force <= {meta['plunger_force_max_N']:g} N. Verified in the time domain "
+            f"({meta['duration_s']:g} s runs on Test Track 3, {len(meta['verify_seeds'])} seeds per "
+            "scenario, common random numbers, centre floor, 95 % Student-t interval) on the dynamic "
+            "floor acceleration: the quasi-static response to the track's design geometry, which "
+            "no FDA changes, is taken out, as the quasi-linear model has none.")
+
+
+def _bounds(result) -> str:
+    return "Bounds: " + ", ".join(f"{k} [{fmt.num(v[0], 3)}, {fmt.num(v[1], 3)}]"
+                                  for k, v in result.meta["bounds"].items()) + "."
+
+
+def _answer(result) -> str:
     anywhere = [d for d in result["designs"] if d["improves_centre_everywhere_ci"]]
-    L += ["## Answer", ""]
     if anywhere:
-        L += [f"{len(anywhere)} verified design(s) improve the centre floor in every scenario "
-              "(the lower end of the 95 % interval above 0)."]
-    else:
-        L += ["No verified design improves the centre floor in every scenario with 95 % "
-              "confidence: see the worst scenario of each design below."]
-    L += ["", "## Verified designs: reduction of the centre floor rms [%]", "",
-          "Time domain mean +- 95 % CI (quasi-linear in brackets); `!` marks a difference of "
-          "more than 2 points between the two.", ""]
+        return (f"{len(anywhere)} verified design(s) improve the centre floor in every scenario "
+                "(the lower end of the 95 % interval above 0).")
+    return ("No verified design improves the centre floor in every scenario with 95 % "
+            "confidence: see the worst scenario of each design below.")
+
+
+def verified_table(result) -> tuple[list[str], list[list[str]]]:
+    """The verified designs and Table 5.1: header and formatted rows."""
+    scen = [s["name"] for s in result["scenarios"]]
     header = ["design", "alpha", "R [m]", "S [m]", "beta", "k_pi [N/m]", "m_pi [kg]", "n"] + scen \
         + ["3 sigma stroke [m]", "constraints"]
     rows = []
-    for d in ev:
+    for d in result["designs"] + result["table51"]:
         f = d["fda"]
         cells = []
         for s in scen:
@@ -118,13 +120,46 @@ def write(result, out: str | Path) -> list[Path]:
                      fmt.num(f["beta"], 3), fmt.num(f["k_pi"], 4), fmt.num(f["m_pi"], 3),
                      str(f["n_per_point"])] + cells
                     + [fmt.num(d["stroke_3sigma_m"], 3), "ok" if d["satisfies_constraints"] else "violated"])
-    L += md_.table(header, rows)
+    return header, rows
+
+
+TABLE_NOTE = ("Time domain mean +- 95 % CI (quasi-linear in brackets); `!` marks a difference of "
+              "more than 2 points between the two.")
+
+
+def html_page(result, out: Path, pareto_png: Path) -> Path:
+    """``out/index.html`` (``out`` = the optimization folder) through the report layer."""
+    meta = result.meta
+    secs = [section("answer", "Answer", [text(_answer(result))]),
+            section("method", "Method", [text(_intro(result)), text(_bounds(result))]),
+            section("verified", "Verified designs",
+                    [table(*verified_table(result), "Reduction of the centre floor rms [%]. "
+                           + TABLE_NOTE.replace("`", ""))]),
+            section("pareto", "Pareto front",
+                    [figure(pareto_png, "Worst-case reductions over the scenarios (quasi-linear); "
+                                        "squares: Table 5.1. pareto.csv lists the whole front."),
+                     ])]
+    return write_page(out / "index.html", "Robust multi-objective FDA design", meta["command"], secs)
+
+
+def write(result, out: str | Path) -> list[Path]:
+    """Write ``out/optimization/`` (markdown, CSV, PNG, JSON and index.html)."""
+    out = Path(out) / "optimization"
+    meta = result.meta
+    cmd = meta["command"]
+    L = ["# Robust multi-objective FDA design", "",
+         md_.written_by(cmd) + " The same as a web page: [index.html](index.html).", "",
+         _intro(result), "", _bounds(result), ""]
+    L += ["## Answer", "", _answer(result)]
+    L += ["", "## Verified designs: reduction of the centre floor rms [%]", "", TABLE_NOTE, ""]
+    L += md_.table(*verified_table(result))
     L += ["", "![Pareto front](pareto.png)", "",
           "`pareto.csv` lists the whole front; `verified.json` the verified designs and the "
           "Table 5.1 designs (scenarios, FDA, quasi-linear and time-domain reductions).", ""]
     verified = {"scenarios": result["scenarios"], "designs": result["designs"],
                 "table51": result["table51"], "meta": meta}
-    files = [_pareto_csv(result, out / "pareto.csv"), _plot(result, out / "pareto.png", cmd),
+    png = _plot(result, out / "pareto.png", cmd)
+    files = [_pareto_csv(result, out / "pareto.csv"), png, html_page(result, out, png),
              _json(out / "verified.json", finite(verified)),
              result.save(out / "optimization.json"), md_.write(out / "optimization.md", L)]
     return files
