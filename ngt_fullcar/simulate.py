@@ -337,6 +337,7 @@ def run(spec: RunSpec, *, progress: bool = False, keep_series: bool = True,
     except Exception as exc_:  # Exudyn raises SolverError on Newton failure
         t_fail = float(mbs.systemData.GetTime())
         first = str(exc_).strip().splitlines()[0] if str(exc_).strip() else type(exc_).__name__
+        release(model)
         raise SimulationError(f"the solver failed at t = {t_fail:.4f} s simulated ({first}); "
                               "check the parameters (a stiffness or damping far out of range "
                               "makes the run diverge) or reduce solver.step") from None
@@ -346,8 +347,10 @@ def run(spec: RunSpec, *, progress: bool = False, keep_series: bool = True,
         if coupling is not None:
             coupling.close()
     if ok is False:
-        raise SimulationError(f"the solver did not succeed (stopped at t = "
-                              f"{float(mbs.systemData.GetTime()):.4f} s simulated)")
+        t_stop = float(mbs.systemData.GetTime())
+        release(model)
+        raise SimulationError(f"the solver did not succeed (stopped at t = {t_stop:.4f} s "
+                              "simulated)")
     wall3 = time.perf_counter()
     series = model.series(exc, coupling)
     if controller is not None:
@@ -368,7 +371,21 @@ def run(spec: RunSpec, *, progress: bool = False, keep_series: bool = True,
                            "solve": wall3 - wall2, "post": time.perf_counter() - wall3}
     if coupling is not None:
         summary["fmu"] = coupling.describe()
+    release(model)
     return RunResult(summary, series if keep_series else {})
+
+
+def release(model) -> None:
+    """Free the model's Exudyn system now.
+
+    The pre-step function (and the FMU or controller hook it calls) refers back to the
+    system, and the system holds the Python function: a cycle through C++ that Python's
+    garbage collector cannot see. Without this, every run leaves its system with the
+    stored sensor data behind (~9 MB per 10 s simulated), and a worker that runs hundreds
+    of runs grows by gigabytes.
+    """
+    model.mbs.SetPreStepUserFunction(0)
+    model.sc.Reset()
 
 
 def check_finite(series: dict) -> None:

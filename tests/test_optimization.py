@@ -114,6 +114,10 @@ def test_search_resumes_from_its_checkpoint(tmp_path):
     ck = tmp_path / "checkpoint.pkl"
     a = O.search(cfg, base, checkpoint=ck, progress=False)
     assert ck.exists() and a["n_gen"] == 2 and a["n_evals"] == 2 * cfg.pop_size
+    # the same study again: nothing left to do, not one generation more
+    again = O.search(cfg, base, checkpoint=ck, progress=False)
+    assert again["n_gen"] == 2 and again["n_evals"] == 2 * cfg.pop_size, again
+    assert_allclose(again["F"], a["F"], rtol=0, err_msg="a finished search changed on resume")
     # a longer study picks up where the first stopped: one more generation only
     cfg3 = small_config(n_gen=3)
     b = O.search(cfg3, base, checkpoint=ck, progress=False)

@@ -80,3 +80,20 @@ def test_fmu_matches_native_short_full_car():
                         rtol=5e-3, err_msg=f"rms {pos}")
         assert abs(fmu.summary["wz"][pos] - nat.summary["wz"][pos]) < 0.01
         assert nrms(nat.series[f"acc_z_{pos}"], fmu.series[f"acc_z_{pos}"]) < 0.02
+
+
+def test_a_run_frees_its_exudyn_system(monkeypatch, short_params):
+    """The pre-step function refers back to the system that holds it, a cycle through C++
+    that Python's garbage collector cannot break: a worker running hundreds of runs grew
+    by ~9 MB per 10 s simulated until the run released its system (found in the
+    optimization's verification, 2.4 GB per worker after 5 minutes)."""
+    built = []
+    orig = sim.build_full_car
+
+    def capture(*a, **kw):
+        built.append(orig(*a, **kw))
+        return built[-1]
+    monkeypatch.setattr(sim, "build_full_car", capture)
+    res = run_case("case5", params=short_params, keep_series=False)
+    assert res.summary["rms_acc_z_m_s2"]["centre"] > 0
+    assert built[0].sc.NumberOfSystems() == 0, "the run left its Exudyn system alive"

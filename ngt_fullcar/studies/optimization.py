@@ -410,8 +410,11 @@ def search(cfg: OptimizationConfig, base: dict, jobs: int = 1, scheduler: str | 
         from tqdm import tqdm
         bar = tqdm(total=cfg.n_gen, initial=algo.n_gen - 1 if algo.n_gen else 0,
                    desc="NSGA-II", unit="gen")
+    # pymoo's n_gen counts the initial population as generation 1; a fresh termination
+    # object does not know the loaded progress, so a finished search must not step again
+    done = algo.n_gen is not None and algo.n_gen - 1 >= cfg.n_gen
     try:
-        while algo.has_next():
+        while not done and algo.has_next():
             algo.next()
             if bar is not None:
                 bar.update(1)
