@@ -20,8 +20,10 @@ fails. Score = killed / (killed + survived + no tests); timeouts count as killed
 from __future__ import annotations
 
 import argparse
+import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import tempfile
@@ -125,11 +127,36 @@ def _function(mutant: str) -> str:
     return re.sub(r"\.x_|\.xǁ", ".", name).replace("ǁ", ".")
 
 
+def _run_mutmut(mutmut: str, work: Path, jobs: int, max_minutes: float | None) -> bool:
+    """``mutmut run`` in ``work``; stopped after ``max_minutes`` (True if it was stopped).
+
+    mutmut records each mutant's outcome as it finishes, so a stopped run keeps what it
+    tested, and the next run with the same ``--keep`` folder goes on from there.
+    """
+    proc = subprocess.Popen([mutmut, "run", "--max-children", str(jobs)], cwd=work,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                            start_new_session=True)
+    try:
+        proc.wait(timeout=None if max_minutes is None else 60 * max_minutes)
+        return False
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGINT)
+        try:
+            proc.wait(timeout=60)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+        return True
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--set", default="core", choices=sorted(SETS),
                     help="which modules to mutate (default core)")
     ap.add_argument("--jobs", type=int, default=2, help="parallel mutants (default 2)")
+    ap.add_argument("--max-minutes", type=float, default=None, metavar="M",
+                    help="stop mutmut after M minutes and score the mutants tested so far "
+                         "(with --keep, the next run goes on where this one stopped)")
     ap.add_argument("--keep", default=None, metavar="DIR", help="work in DIR and keep it")
     ap.add_argument("--out", default=str(REPO / "results"), metavar="DIR")
     args = ap.parse_args(argv)
@@ -146,8 +173,7 @@ def main(argv=None) -> int:
               "pip install -e '.[mutation]' (mutmut >= 3.3, < 4)", file=sys.stderr)
         return 2
     t0 = time.time()
-    subprocess.run([mutmut, "run", "--max-children", str(args.jobs)], cwd=work,
-                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    stopped = _run_mutmut(mutmut, work, args.jobs, args.max_minutes)
     wall = time.time() - t0
     res = subprocess.run([mutmut, "results", "--all", "true"], cwd=work, capture_output=True,
                          text=True).stdout
@@ -162,6 +188,9 @@ def main(argv=None) -> int:
     for mut, st in status.items():
         mod = _module(mut)
         fn = _function(mut)
+        if st not in ("killed", "timeout", "survived", "no tests"):
+            per[mod]["not checked"] += 1   # not checked, interrupted, suspicious, skipped
+            continue
         if st in ("survived", "no tests"):
             if any(fn.startswith(x) for x in IMPORT_TIME):
                 per[mod]["import time"] += 1
@@ -182,13 +211,21 @@ def main(argv=None) -> int:
         killed = c["killed"] + c["timeout"]
         bad = c["survived"] + c["no tests"]
         score = killed / (killed + bad) if killed + bad else float("nan")
+        untested = c["not checked"]
+        complete = untested == 0
         data[key] = {"killed": c["killed"], "timeout": c["timeout"], "survived": c["survived"],
                      "no_tests": c["no tests"], "equivalent": c["equivalent"],
-                     "import_time": c["import time"], "score": score,
-                     "meets_target": None if TARGET is None else score >= TARGET}
-        met = "-" if TARGET is None else ("yes" if score >= TARGET else "no")
+                     "import_time": c["import time"], "not_tested": untested,
+                     "complete": complete, "score": score,
+                     "meets_target": None if TARGET is None or not complete else score >= TARGET}
+        if TARGET is None:
+            met = "-"
+        elif not complete:
+            met = "not all tested"
+        else:
+            met = "yes" if score >= TARGET else "no"
         rows.append([key, killed, c["survived"], c["no tests"], c["equivalent"], c["import time"],
-                     f"{100 * score:.1f} %", met])
+                     untested, f"{100 * score:.1f} %", met])
     version = subprocess.run([mutmut, "--version"], capture_output=True, text=True).stdout.strip()
     cmd = "python scenarios/mutation_score.py " + " ".join(argv if argv is not None else sys.argv[1:])
     L = ["# Mutation score of the tests", "", md_.written_by(cmd.strip()), "",
@@ -200,9 +237,13 @@ def main(argv=None) -> int:
          "the presets built at import time (mutmut cannot switch them; "
          "tests/test_reference_values.py pins their values). "
          + (f"Target {100 * TARGET:.0f} %. " if TARGET else "No target for this set. ")
-         + f"Wall time {wall / 60:.0f} min.", ""]
+         + f"Wall time of this run {wall / 60:.0f} min"
+         + (f" (stopped by --max-minutes {args.max_minutes:g}: the mutants not tested yet "
+            "are counted in their own column and left out of the score, which is then the "
+            "score of a sample in mutmut's order, function by function, not of the module)"
+            if stopped else "") + ".", ""]
     L += md_.table(["module", "killed", "survived", "no tests", "equivalent", "import time",
-                    "score", "target met"], rows)
+                    "not tested", "score", "target met"], rows)
     L += ["", "Equivalent-mutant patterns:", ""] + [f"* `{a}` -> `{b}`: {why}" for a, b, why in EQUIVALENT]
     L += ["", "## Surviving mutants by function", "",
           "What no test notices yet (each is a change of the code that the suite does not "
@@ -218,7 +259,8 @@ def main(argv=None) -> int:
                     for d in details if d["status"] != "equivalent"])
     stem = chosen["stem"]
     atomic_write_json(out / f"{stem}.json", {"meta": {"command": cmd.strip(), "mutmut": version,
-                                                       "tests": TESTS, "wall_s": wall},
+                                                       "tests": TESTS, "wall_s": wall,
+                                                       "stopped_by_time_box": stopped},
                                               "modules": data,
                                               "survivors": {f: v for f, v in top},
                                               "details": details})
