@@ -133,6 +133,8 @@ def _run_mutmut(mutmut: str, work: Path, jobs: int, max_minutes: float | None) -
     mutmut records each mutant's outcome as it finishes, so a stopped run keeps what it
     tested, and the next run with the same ``--keep`` folder goes on from there.
     """
+    if max_minutes is not None and max_minutes <= 0:   # score what earlier runs tested
+        return True
     proc = subprocess.Popen([mutmut, "run", "--max-children", str(jobs)], cwd=work,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
@@ -156,7 +158,8 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=2, help="parallel mutants (default 2)")
     ap.add_argument("--max-minutes", type=float, default=None, metavar="M",
                     help="stop mutmut after M minutes and score the mutants tested so far "
-                         "(with --keep, the next run goes on where this one stopped)")
+                         "(with --keep, the next run goes on where this one stopped; 0: only "
+                         "score what earlier runs in --keep tested)")
     ap.add_argument("--keep", default=None, metavar="DIR", help="work in DIR and keep it")
     ap.add_argument("--out", default=str(REPO / "results"), metavar="DIR")
     args = ap.parse_args(argv)
