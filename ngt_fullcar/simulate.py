@@ -284,108 +284,99 @@ def run(spec: RunSpec, *, progress: bool = False, keep_series: bool = True,
     wall0 = time.perf_counter()
 
     model = build_full_car(params, spec.fda_mode, symbolic=symbolic)
-    mbs = model.mbs
-    fade = fade_in_time(params)
-    wall1 = time.perf_counter()
-    inputs = RailInputs(params.track, model.wheel_x, run_s.speed, run_s.duration, run_s.seed,
-                         n_steps, h, fade, params.vehicle.contact_semi_width)
-    exc = inputs.exc
-    names = list(model.var_names)
-    with_rates = any(n is not None for n in model.rate_names)
-    if with_rates:
-        names += [n for n in model.rate_names if n is not None]
-    wall2 = time.perf_counter()
-    coupling = controller = None
-    if spec.fda_mode == "fmu":
-        coupling = FmuCoupling.for_full_car(model, params.fda, spec.fmu, h, n_steps)
-    elif spec.fda_mode == "native" and is_controlled(params.fda):
-        controller = NativeController(mbs, model.fdas, params.fda, h, n_steps, symbolic)
-    hook = coupling.pre_step if coupling is not None else (
-        controller.step if controller is not None else None)
-    bar = _progress_bar(run_s.duration, spec.label) if progress else None
-
-    def advance(k):
-        bar.n = k * h
-        bar.refresh()
-    # the car rolls with the cant (up to 0.05 rad, roll stiffness ~ cos^2): the pre-step
-    # keeps the modified-Newton Jacobian current (one refresh every 0.1 s)
-    interrupt = _Interrupt()
-    feeder = InputFeeder(names, lambda k0, k1: inputs.block(k0, k1, with_rates), n_steps, h,
-                         symbolic,
-                         hook=hook,
-                         jacobian_every=JACOBIAN_REFRESH_STEPS,
-                         progress=advance if bar is not None else None, stop=interrupt.flag)
-    feeder.install(mbs)
-    mbs.Assemble()
-    if coupling is not None:
-        coupling.initialize()
-    if controller is not None:
-        controller.initialize()
-    ss = simulation_settings(h, n_steps * h, sol.spectral_radius, sol.newton_rel_tol,
-                             sol.modified_newton, output_period=output_period(run_s.output_rate, h))
-    if controller is not None:
-        # M_f(alpha) changes every step: the solver must not keep "constant" mass matrices
-        ss.timeIntegration.reuseConstantMassMatrix = False
-    ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    # the pre-step function refers back to the system that holds it: free the system on
+    # every way out, or each run leaves it (with its stored output) behind
     try:
-        with interrupt:
-            ok = mbs.SolveDynamic(ss)
-        if interrupt.flag[0]:
-            raise KeyboardInterrupt
-    except KeyboardInterrupt:
-        raise
-    except Exception as exc_:  # Exudyn raises SolverError on Newton failure
-        t_fail = float(mbs.systemData.GetTime())
-        first = str(exc_).strip().splitlines()[0] if str(exc_).strip() else type(exc_).__name__
-        release(model)
-        raise SimulationError(f"the solver failed at t = {t_fail:.4f} s simulated ({first}); "
-                              "check the parameters (a stiffness or damping far out of range "
-                              "makes the run diverge) or reduce solver.step") from None
-    finally:
-        if bar is not None:
-            bar.close()
+        mbs = model.mbs
+        fade = fade_in_time(params)
+        wall1 = time.perf_counter()
+        inputs = RailInputs(params.track, model.wheel_x, run_s.speed, run_s.duration, run_s.seed,
+                             n_steps, h, fade, params.vehicle.contact_semi_width)
+        exc = inputs.exc
+        names = list(model.var_names)
+        with_rates = any(n is not None for n in model.rate_names)
+        if with_rates:
+            names += [n for n in model.rate_names if n is not None]
+        wall2 = time.perf_counter()
+        coupling = controller = None
+        if spec.fda_mode == "fmu":
+            coupling = FmuCoupling.for_full_car(model, params.fda, spec.fmu, h, n_steps)
+        elif spec.fda_mode == "native" and is_controlled(params.fda):
+            controller = NativeController(mbs, model.fdas, params.fda, h, n_steps, symbolic)
+        hook = coupling.pre_step if coupling is not None else (
+            controller.step if controller is not None else None)
+        bar = _progress_bar(run_s.duration, spec.label) if progress else None
+
+        def advance(k):
+            bar.n = k * h
+            bar.refresh()
+        # the car rolls with the cant (up to 0.05 rad, roll stiffness ~ cos^2): the pre-step
+        # keeps the modified-Newton Jacobian current (one refresh every 0.1 s)
+        interrupt = _Interrupt()
+        feeder = InputFeeder(names, lambda k0, k1: inputs.block(k0, k1, with_rates), n_steps, h,
+                             symbolic,
+                             hook=hook,
+                             jacobian_every=JACOBIAN_REFRESH_STEPS,
+                             progress=advance if bar is not None else None, stop=interrupt.flag)
+        feeder.install(mbs)
+        mbs.Assemble()
         if coupling is not None:
-            coupling.close()
-    if ok is False:
-        t_stop = float(mbs.systemData.GetTime())
-        release(model)
-        raise SimulationError(f"the solver did not succeed (stopped at t = {t_stop:.4f} s "
-                              "simulated)")
-    wall3 = time.perf_counter()
-    series = model.series(exc, coupling)
-    if controller is not None:
-        series.update(controller.series(series["t"]))
-    elif params.fda is not None and spec.fda_mode == "native" and params.fda.variant == "active":
-        n = len(series["t"])
-        series["fda_alpha"] = np.full((n, 4), params.fda.alpha)
-        series["fda_actuator_power"] = np.zeros((n, 4))
-    check_finite(series)
-    it = mbs.sys["dynamicSolver"].it
-    steps = max(1, it.currentStepIndex - 1)
-    summary = summarize(series, spec, wall3 - wall0, fade,
-                        model.flex.fe.describe() if model.flex is not None else None)
-    summary["solver"] = {"steps": steps, "newton_iterations": it.newtonStepsCount,
-                         "jacobians": it.newtonJacobiCount,
-                         "newton_per_step": it.newtonStepsCount / steps}
-    summary["timing_s"] = {"build": wall1 - wall0, "inputs": wall2 - wall1,
-                           "solve": wall3 - wall2, "post": time.perf_counter() - wall3}
-    if coupling is not None:
-        summary["fmu"] = coupling.describe()
-    release(model)
-    return RunResult(summary, series if keep_series else {})
-
-
-def release(model) -> None:
-    """Free the model's Exudyn system now.
-
-    The pre-step function (and the FMU or controller hook it calls) refers back to the
-    system, and the system holds the Python function: a cycle through C++ that Python's
-    garbage collector cannot see. Without this, every run leaves its system with the
-    stored sensor data behind (~9 MB per 10 s simulated), and a worker that runs hundreds
-    of runs grows by gigabytes.
-    """
-    model.mbs.SetPreStepUserFunction(0)
-    model.sc.Reset()
+            coupling.initialize()
+        if controller is not None:
+            controller.initialize()
+        ss = simulation_settings(h, n_steps * h, sol.spectral_radius, sol.newton_rel_tol,
+                                 sol.modified_newton,
+                                 output_period=output_period(run_s.output_rate, h))
+        if controller is not None:
+            # M_f(alpha) changes every step: the solver must not keep "constant" mass matrices
+            ss.timeIntegration.reuseConstantMassMatrix = False
+        ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+        try:
+            with interrupt:
+                ok = mbs.SolveDynamic(ss)
+            if interrupt.flag[0]:
+                raise KeyboardInterrupt
+        except KeyboardInterrupt:
+            raise
+        except Exception as exc_:  # Exudyn raises SolverError on Newton failure
+            t_fail = float(mbs.systemData.GetTime())
+            first = str(exc_).strip().splitlines()[0] if str(exc_).strip() else type(exc_).__name__
+            raise SimulationError(f"the solver failed at t = {t_fail:.4f} s simulated ({first}); "
+                                  "check the parameters (a stiffness or damping far out of range "
+                                  "makes the run diverge) or reduce solver.step") from None
+        finally:
+            if bar is not None:
+                bar.close()
+            if coupling is not None:
+                coupling.close()
+        if ok is False:
+            t_stop = float(mbs.systemData.GetTime())
+            raise SimulationError(f"the solver did not succeed (stopped at t = {t_stop:.4f} s "
+                                  "simulated)")
+        wall3 = time.perf_counter()
+        series = model.series(exc, coupling)
+        if controller is not None:
+            series.update(controller.series(series["t"]))
+        elif (params.fda is not None and spec.fda_mode == "native"
+              and params.fda.variant == "active"):
+            n = len(series["t"])
+            series["fda_alpha"] = np.full((n, 4), params.fda.alpha)
+            series["fda_actuator_power"] = np.zeros((n, 4))
+        check_finite(series)
+        it = mbs.sys["dynamicSolver"].it
+        steps = max(1, it.currentStepIndex - 1)
+        summary = summarize(series, spec, wall3 - wall0, fade,
+                            model.flex.fe.describe() if model.flex is not None else None)
+        summary["solver"] = {"steps": steps, "newton_iterations": it.newtonStepsCount,
+                             "jacobians": it.newtonJacobiCount,
+                             "newton_per_step": it.newtonStepsCount / steps}
+        summary["timing_s"] = {"build": wall1 - wall0, "inputs": wall2 - wall1,
+                               "solve": wall3 - wall2, "post": time.perf_counter() - wall3}
+        if coupling is not None:
+            summary["fmu"] = coupling.describe()
+        return RunResult(summary, series if keep_series else {})
+    finally:
+        model.release()
 
 
 def check_finite(series: dict) -> None:

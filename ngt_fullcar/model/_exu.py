@@ -324,6 +324,18 @@ class BuiltModel:
     def sc(self):
         return self.builder.sc
 
+    def release(self) -> None:
+        """Free the Exudyn system now.
+
+        The pre-step function (and the FMU or controller hook it calls) refers back to
+        the system, and the system holds the Python function: a cycle through C++ that
+        Python's garbage collector cannot see. Without this, every run leaves its system
+        with the stored sensor data behind (~9 MB per 10 s simulated), and a worker that
+        runs hundreds of runs grows by gigabytes. The model is unusable afterwards.
+        """
+        self.mbs.SetPreStepUserFunction(0)
+        self.sc.Reset()
+
 
 def simulation_settings(step: float, end_time: float, spectral_radius: float,
                         newton_rel_tol: float, modified_newton: bool,
