@@ -189,8 +189,10 @@ def entry_from_files(out: Path, name: str, what: str) -> dict | None:
         data = json.loads(path.read_text())
     except (OSError, ValueError):
         return None
-    meta = data.get("meta", {}) if isinstance(data, dict) else {}
-    command = meta.get("command", data.get("command") if isinstance(data, dict) else None)
+    if not isinstance(data, dict):
+        return None
+    meta = data.get("meta", {})
+    command = meta.get("command", data.get("command"))
     if not command:
         return None
     wall = meta.get("wall_time_s")

@@ -79,10 +79,10 @@ def _texts(result) -> dict[str, str]:
     return t
 
 
-def html_page(result, out: str | Path, figure_path: Path) -> Path:
-    """``out/fda_variants/index.html``: the same tables and figure, through the report layer."""
+def html_page(result, out: str | Path, figure_path: Path, tabs: dict, txt: dict) -> Path:
+    """``out/fda_variants/index.html``: the markdown's tables (``tables``) and texts
+    (``_texts``) and its figure, through the report layer."""
     meta = result.meta
-    tabs, txt = tables(result), _texts(result)
     secs = [section("summary", "What each variant buys",
                     [text(txt["intro"]), bullets(headline(result)), text(txt["baseline"])]),
             section("reductions", "Reductions by band",
@@ -128,5 +128,5 @@ def write(result, out: str | Path) -> list[Path]:
                                "FDA variants: reduction by wavelength band",
                                xlabel="wavelength band [m]")
     L += ["", "![reductions by band](fda_variants/reductions.png)", ""]
-    page = html_page(result, out, fig)
+    page = html_page(result, out, fig, tabs, txt)
     return [fig, page, result.save(out / "fda_variants.json"), md_.write(out / "fda_variants.md", L)]

@@ -127,13 +127,14 @@ TABLE_NOTE = ("Time domain mean +- 95 % CI (quasi-linear in brackets); `!` marks
               "more than 2 points between the two.")
 
 
-def html_page(result, out: Path, pareto_png: Path) -> Path:
-    """``out/index.html`` (``out`` = the optimization folder) through the report layer."""
+def html_page(result, out: Path, pareto_png: Path, verified: tuple[list, list]) -> Path:
+    """``out/index.html`` (``out`` = the optimization folder) through the report layer;
+    ``verified`` is :func:`verified_table`'s header and rows, shared with the markdown."""
     meta = result.meta
     secs = [section("answer", "Answer", [text(_answer(result))]),
             section("method", "Method", [text(_intro(result)), text(_bounds(result))]),
             section("verified", "Verified designs",
-                    [table(*verified_table(result), "Reduction of the centre floor rms [%]. "
+                    [table(*verified, "Reduction of the centre floor rms [%]. "
                            + TABLE_NOTE.replace("`", ""))]),
             section("pareto", "Pareto front",
                     [figure(pareto_png, "Worst-case reductions over the scenarios (quasi-linear); "
@@ -152,14 +153,15 @@ def write(result, out: str | Path) -> list[Path]:
          _intro(result), "", _bounds(result), ""]
     L += ["## Answer", "", _answer(result)]
     L += ["", "## Verified designs: reduction of the centre floor rms [%]", "", TABLE_NOTE, ""]
-    L += md_.table(*verified_table(result))
+    vt = verified_table(result)
+    L += md_.table(*vt)
     L += ["", "![Pareto front](pareto.png)", "",
           "`pareto.csv` lists the whole front; `verified.json` the verified designs and the "
           "Table 5.1 designs (scenarios, FDA, quasi-linear and time-domain reductions).", ""]
     verified = {"scenarios": result["scenarios"], "designs": result["designs"],
                 "table51": result["table51"], "meta": meta}
     png = _plot(result, out / "pareto.png", cmd)
-    files = [_pareto_csv(result, out / "pareto.csv"), png, html_page(result, out, png),
+    files = [_pareto_csv(result, out / "pareto.csv"), png, html_page(result, out, png, vt),
              _json(out / "verified.json", finite(verified)),
              result.save(out / "optimization.json"), md_.write(out / "optimization.md", L)]
     return files
