@@ -57,10 +57,6 @@ SETS = {
                "tests/test_fda_variants.py"],
         target=None, stem="mutation_coupling"),
 }
-#: the set being scored (main() selects it)
-TESTS = SETS["core"]["tests"]
-MODULES = SETS["core"]["modules"]
-TARGET = SETS["core"]["target"]
 #: functions that run at import time (the presets of Table 5.1 and the quarter cars):
 #: mutmut switches mutants at call time, after they ran, so it cannot test them; their
 #: results are pinned value by value in tests/test_reference_values.py
@@ -90,19 +86,19 @@ def _copy(dst: Path) -> None:
             shutil.copy2(src, out)
 
 
-def _config(dst: Path, files: list[str]) -> None:
-    """Set the files to mutate and restrict mutmut's tests to TESTS in the copy's pyproject."""
+def _config(dst: Path, files: list[str], tests: list[str]) -> None:
+    """Set the files to mutate and restrict mutmut's tests to ``tests`` in the copy's pyproject."""
     p = dst / "pyproject.toml"
     text = p.read_text()
-    sel = "pytest_add_cli_args_test_selection = [" + ", ".join(f'"{t}"' for t in TESTS) + "]\n"
+    sel = "pytest_add_cli_args_test_selection = [" + ", ".join(f'"{t}"' for t in tests) + "]\n"
     text = text.replace("[tool.mutmut]\n", "[tool.mutmut]\n" + sel, 1)
     text = re.sub(r"only_mutate = \[[^\]]*\]",
                   "only_mutate = [" + ", ".join(f'"{f}"' for f in files) + "]", text, count=1)
     p.write_text(text)
 
 
-def _module(mutant: str) -> str:
-    for key, mod in MODULES.items():
+def _module(mutant: str, modules: dict[str, str]) -> str:
+    for key, mod in modules.items():
         if mutant.startswith(mod + "."):
             return key
     return "other"
@@ -163,13 +159,12 @@ def main(argv=None) -> int:
     ap.add_argument("--keep", default=None, metavar="DIR", help="work in DIR and keep it")
     ap.add_argument("--out", default=str(REPO / "results"), metavar="DIR")
     args = ap.parse_args(argv)
-    global TESTS, MODULES, TARGET
     chosen = SETS[args.set]
-    TESTS, MODULES, TARGET = chosen["tests"], chosen["modules"], chosen["target"]
+    tests, modules, target = chosen["tests"], chosen["modules"], chosen["target"]
     work = Path(args.keep) if args.keep else Path(tempfile.mkdtemp(prefix="ngt_mutation_"))
     if not (work / "pyproject.toml").exists():
         _copy(work)
-        _config(work, chosen["files"])
+        _config(work, chosen["files"], tests)
     mutmut = str(Path(sys.executable).with_name("mutmut"))
     if not Path(mutmut).exists():
         print(f"mutation_score: mutmut not found at {mutmut}: install it with "
@@ -189,7 +184,7 @@ def main(argv=None) -> int:
     survivors = defaultdict(list)
     details = []
     for mut, st in status.items():
-        mod = _module(mut)
+        mod = _module(mut, modules)
         fn = _function(mut)
         if st not in ("killed", "timeout", "survived", "no tests"):
             per[mod]["not checked"] += 1   # not checked, interrupted, suspicious, skipped
@@ -209,7 +204,7 @@ def main(argv=None) -> int:
             details.append({"mutant": mut, "status": st, "from": minus, "to": plus})
         per[mod][st] += 1
     rows, data = [], {}
-    for key in MODULES:
+    for key in modules:
         c = per.get(key, Counter())
         killed = c["killed"] + c["timeout"]
         bad = c["survived"] + c["no tests"]
@@ -220,26 +215,26 @@ def main(argv=None) -> int:
                      "no_tests": c["no tests"], "equivalent": c["equivalent"],
                      "import_time": c["import time"], "not_tested": untested,
                      "complete": complete, "score": score,
-                     "meets_target": None if TARGET is None or not complete else score >= TARGET}
-        if TARGET is None:
+                     "meets_target": None if target is None or not complete else score >= target}
+        if target is None:
             met = "-"
         elif not complete:
             met = "not all tested"
         else:
-            met = "yes" if score >= TARGET else "no"
+            met = "yes" if score >= target else "no"
         rows.append([key, killed, c["survived"], c["no tests"], c["equivalent"], c["import time"],
                      untested, f"{100 * score:.1f} %", met])
     version = subprocess.run([mutmut, "--version"], capture_output=True, text=True).stdout.strip()
     cmd = "python scenarios/mutation_score.py " + " ".join(argv if argv is not None else sys.argv[1:])
     L = ["# Mutation score of the tests", "", md_.written_by(cmd.strip()), "",
-         f"{version}; {len(status)} mutants of {', '.join(MODULES.values())}; for each, the tests "
-         f"of {', '.join(TESTS)} that cover the mutated function (a subset of the default tier: "
+         f"{version}; {len(status)} mutants of {', '.join(modules.values())}; for each, the tests "
+         f"of {', '.join(tests)} that cover the mutated function (a subset of the default tier: "
          "a lower bound of its score). Score = killed / (killed + survived + no tests) over the "
          "non-equivalent mutants; a timeout counts as killed. Not counted: equivalent mutants "
          "(the code does the same; the patterns and reasons are listed below) and mutants of "
          "the presets built at import time (mutmut cannot switch them; "
          "tests/test_reference_values.py pins their values). "
-         + (f"Target {100 * TARGET:.0f} %. " if TARGET else "No target for this set. ")
+         + (f"Target {100 * target:.0f} %. " if target else "No target for this set. ")
          + f"Wall time of this run {wall / 60:.0f} min"
          + (f" (stopped by --max-minutes {args.max_minutes:g}: the mutants not tested yet "
             "are counted in their own column and left out of the score, which is then the "
@@ -262,7 +257,7 @@ def main(argv=None) -> int:
                     for d in details if d["status"] != "equivalent"])
     stem = chosen["stem"]
     atomic_write_json(out / f"{stem}.json", {"meta": {"command": cmd.strip(), "mutmut": version,
-                                                       "tests": TESTS, "wall_s": wall,
+                                                       "tests": tests, "wall_s": wall,
                                                        "stopped_by_time_box": stopped},
                                               "modules": data,
                                               "survivors": {f: v for f, v in top},
