@@ -208,22 +208,24 @@ def main(argv=None) -> int:
         c = per.get(key, Counter())
         killed = c["killed"] + c["timeout"]
         bad = c["survived"] + c["no tests"]
-        score = killed / (killed + bad) if killed + bad else float("nan")
+        # None when no mutant was scored: JSON has no NaN, and there is nothing to judge
+        score = killed / (killed + bad) if killed + bad else None
         untested = c["not checked"]
         complete = untested == 0
+        judged = target is not None and complete and score is not None
         data[key] = {"killed": c["killed"], "timeout": c["timeout"], "survived": c["survived"],
                      "no_tests": c["no tests"], "equivalent": c["equivalent"],
                      "import_time": c["import time"], "not_tested": untested,
                      "complete": complete, "score": score,
-                     "meets_target": None if target is None or not complete else score >= target}
-        if target is None:
+                     "meets_target": score >= target if judged else None}
+        if target is None or score is None:
             met = "-"
         elif not complete:
             met = "not all tested"
         else:
             met = "yes" if score >= target else "no"
         rows.append([key, killed, c["survived"], c["no tests"], c["equivalent"], c["import time"],
-                     untested, f"{100 * score:.1f} %", met])
+                     untested, "-" if score is None else f"{100 * score:.1f} %", met])
     version = subprocess.run([mutmut, "--version"], capture_output=True, text=True).stdout.strip()
     cmd = "python scenarios/mutation_score.py " + " ".join(argv if argv is not None else sys.argv[1:])
     L = ["# Mutation score of the tests", "", md_.written_by(cmd.strip()), "",
