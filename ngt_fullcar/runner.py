@@ -209,9 +209,32 @@ def _die_with_parent(parent: int) -> None:
 
 
 def _worker_init(parent: int) -> None:
-    # Ctrl-C reaches the whole process group: the parent alone handles it
+    # Ctrl-C reaches the whole process group: the parent alone handles it. The worker
+    # was started with SIGINT blocked (see _sigint_blocked), so a Ctrl-C during its
+    # start-up stays pending until here, where it is discarded instead of printing a
+    # KeyboardInterrupt traceback from the middle of an import.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if hasattr(signal, "pthread_sigmask"):
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
     _die_with_parent(parent)
+
+
+@contextlib.contextmanager
+def _sigint_blocked():
+    """Block SIGINT in this thread while worker processes are started.
+
+    A blocked signal mask is inherited through fork and exec, so a new worker cannot be
+    interrupted before ``_worker_init`` ignores SIGINT. In the parent the signal stays
+    pending and is delivered (as KeyboardInterrupt) when the block ends: none is lost.
+    """
+    if not hasattr(signal, "pthread_sigmask") or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
 def _worker_task(spec_dict: dict, cache_root: str | None, keep_series: bool) -> tuple[str, dict]:
@@ -327,8 +350,9 @@ class Runner:
                                    initializer=_worker_init, initargs=(os.getpid(),))
         futs = {}
         try:
-            for k, s in pending.items():
-                futs[pool.submit(_worker_task, s.to_dict(), str(self.cache.root), want[k])] = k
+            with _sigint_blocked():  # submit() starts the worker processes
+                for k, s in pending.items():
+                    futs[pool.submit(_worker_task, s.to_dict(), str(self.cache.root), want[k])] = k
             while futs:
                 done, _ = wait(list(futs), return_when=FIRST_COMPLETED)
                 for fut in done:

@@ -409,3 +409,85 @@ def test_comfort_summary_collects_the_indices(direction, iso):
         assert c.comfort_summary(a, fs) == s            # the default is vertical
     with pytest.raises(ParameterError, match="direction"):
         c.comfort_summary(a, fs, "up")
+
+
+# --------------------------------------------------------------------------
+# exact messages and edges found by the mutation run
+# --------------------------------------------------------------------------
+
+FS = 200.0
+
+
+def _tone(f0, amp, T=20.0, fs=FS):
+    t = np.arange(int(round(T * fs))) / fs
+    return amp * np.sin(2 * np.pi * f0 * t)
+
+
+def _b_v(f):
+    # REFERENCE / the study's section 5.5, typed again: B_v(f) for f in Hz
+    return 0.588 * np.sqrt((1.911 * f ** 2 + (0.25 * f ** 2) ** 2)
+                           / ((1 - 0.277 * f ** 2) ** 2 + (1.563 * f - 0.0368 * f ** 3) ** 2))
+
+
+def test_wz_spectral_of_tones_on_the_band_edges():
+    # tones on spectral lines (T = 20 s: lines every 0.05 Hz): a line of amplitude A adds
+    # (100 B(f) A)^3 to sum Wz_i^10. The band [0.5, 30] Hz holds both of its edges; a
+    # tone just outside each edge adds nothing
+    A1, A2, A3 = 0.05, 0.08, 0.02
+    x = _tone(0.5, A1) + _tone(30.0, A2) + _tone(0.45, 1.0) + _tone(30.05, 1.0) + 0.3
+    want = ((100 * _b_v(0.5) * A1) ** 3 + (100 * _b_v(30.0) * A2) ** 3) ** 0.1
+    assert_allclose(c.wz_spectral(x, FS), want, rtol=1e-9, err_msg="edges in, neighbours out")
+    # lateral: B_l = 1.25 B_v
+    assert_allclose(c.wz_spectral(x, FS, "lateral"),
+                    ((125 * _b_v(0.5) * A1) ** 3 + (125 * _b_v(30.0) * A2) ** 3) ** 0.1,
+                    rtol=1e-9, err_msg="lateral")
+    # a band reaching past Nyquist keeps the lines below fs/2 (40 and 60 Hz here) and
+    # drops the Nyquist line itself, whose amplitude 2|X|/N is not a sine's
+    y = _tone(40.0, A3) + _tone(60.0, A3) + A3 * np.cos(np.pi * np.arange(x.size))
+    want = ((100 * _b_v(40.0) * A3) ** 3 + (100 * _b_v(60.0) * A3) ** 3) ** 0.1
+    assert_allclose(c.wz_spectral(y, FS, band_hz=(0.5, 200.0)), want, rtol=1e-9,
+                    err_msg="up to, not including, Nyquist")
+    assert_allclose(c.wz_spectral(_tone(0.75, A1), FS, band_hz=(0.7, 0.8)),
+                    (100 * _b_v(0.75) * A1) ** 0.3, rtol=1e-9, err_msg="a band below 1 Hz")
+
+
+def test_running_and_block_rms_edges():
+    rng = np.random.default_rng(5)
+    x = 0.1 * rng.standard_normal(1000)                 # values well below 1
+    t, r = c.running_rms(x, FS, 1 / FS)                 # a window of one sample is |x|
+    # (running sums of x^2, ~10 here, leave ~1e-14 in each mean square: 1e-9 in the rms)
+    assert_allclose(r, np.abs(x), rtol=0, atol=1e-9, err_msg="one-sample window")
+    assert_allclose(t, np.arange(1000) / FS, rtol=0, atol=1e-15)
+    t, r = c.running_rms(x, FS, 1000 / FS)              # the whole record is one window
+    assert r.size == 1 and t[0] == 999 / FS
+    assert_allclose(r[0], np.sqrt(np.mean(x ** 2)), rtol=1e-12, err_msg="whole record")
+    _, r = c.running_rms(x, FS, 0.05)                   # 10 samples, direct sums
+    want = [np.sqrt(np.mean(x[i - 9:i + 1] ** 2)) for i in range(9, 1000)]
+    assert_allclose(r, want, rtol=0, atol=1e-9, err_msg="10-sample windows")
+    with pytest.raises(ParameterError) as err:
+        c.running_rms(x, FS, 6.0)
+    assert str(err.value) == ("window_s = 6.0 is not allowed: must be between 1/fs and the "
+                              "record length 5 s")
+    with pytest.raises(ParameterError, match=r"^window_s = 0\.0 is not allowed: must be a finite"):
+        c.running_rms(x, FS, 0.0)
+    assert c.block_rms(x, FS, 5.0).shape == (1,)        # exactly one block
+    assert_allclose(c.block_rms(x, FS, 5.0)[0], np.sqrt(np.mean(x ** 2)), rtol=1e-12)
+    with pytest.raises(ParameterError) as err:
+        c.block_rms(x[:999], FS, 5.0)
+    assert str(err.value) == "record of 4.995 s is not allowed: must hold at least one 5 s block"
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: c.wz_spectral(np.zeros(4000), FS, "up"), "direction = 'up' is not allowed"),
+    (lambda: c.sperling_filter("up"), "direction = 'up' is not allowed"),
+    (lambda: c.sperling_b(1.0, "up"), "direction = 'up' is not allowed"),
+    (lambda: c.wz(np.zeros(4000), FS, "up"), "direction = 'up' is not allowed"),
+    (lambda: c.comfort_summary(np.zeros(4000), FS, "up"), "direction = 'up' is not allowed"),
+    (lambda: c.iso_filter("wz"), "weighting = 'wz' is not allowed"),
+    (lambda: c.en12299_nmv(None, None, None, FS), "az is required for N_MV"),
+    (lambda: c.continuous_comfort(np.zeros(4000), FS, "w"), "axis = 'w' is not allowed"),
+])
+def test_comfort_bad_input_is_the_exact_message(call, message):
+    with pytest.raises(ParameterError) as err:
+        call()
+    assert str(err.value).startswith(message), str(err.value)

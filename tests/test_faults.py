@@ -283,6 +283,27 @@ def test_workers_die_with_their_parent(tmp_path):
 
 
 @pytest.mark.slow
+def test_ctrl_c_while_the_workers_start_is_one_line(tmp_path):
+    # Ctrl-C as soon as the progress bar shows, i.e. while the spawned workers are still
+    # importing: before the fix each worker printed a KeyboardInterrupt traceback
+    # (found when CI ran under load). Workers now start with SIGINT blocked.
+    proc = subprocess.Popen(CLI + _sweep_args(tmp_path, tmp_path / "cache", seconds=30),
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            start_new_session=True)
+    seen = b""
+    while b"runs:" not in seen:
+        chunk = proc.stderr.read1(256)
+        assert chunk, seen.decode(errors="replace")
+        seen += chunk
+    time.sleep(0.3)                          # the first worker is being spawned now
+    os.killpg(proc.pid, signal.SIGINT)
+    rest = proc.communicate(timeout=120)[1]
+    err = (seen + rest).decode(errors="replace")
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err and "ngt-fullcar: interrupted" in err
+
+
+@pytest.mark.slow
 @pytest.mark.parametrize("argv", [["run", "--duration-s", "400"],
                                   ["table52", "--quick", "--duration-s", "200", "--jobs", "1"],
                                   ["table52", "--quick", "--duration-s", "200", "--jobs", "2"]])

@@ -415,7 +415,7 @@ def test_existing_variable_names_stay_valid():
 # --------------------------------------------------------------------------
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name, tol", [("orifice", 5e-3), ("adaptive", 5e-3), ("skyhook", 2e-2)])
+@pytest.mark.parametrize("name, tol", [("orifice", 5e-3), ("adaptive", 5e-3), ("skyhook", 5e-3)])
 def test_full_car_fmu_matches_native(name, tol):
     from ngt_fullcar.parameters import ModelParams
     from ngt_fullcar.simulate import run
@@ -425,9 +425,9 @@ def test_full_car_fmu_matches_native(name, tol):
     p = ModelParams.from_dict({"run": {"duration": 20.0}}).replace(fda=f)
     res = {m: run(RunSpec(p, "case5", m, None)) for m in ("native", "fmu")}
     a, b = res["native"].summary, res["fmu"].summary
-    # the bound is 0.5 % on the rms: met by the orifice and the adaptive law
-    # (measured 0.1 % and 0.3 %); the on-off skyhook switches a step earlier or later
-    # in the explicit co-simulation and parts from native by 0.4-1.1 % (measured, 30 s)
+    # the bound is 0.5 % on the rms (measured, 20 s: orifice 0.1 %, adaptive
+    # 0.3 %, skyhook 0.1 %). The skyhook was 1.1 % apart until native refreshed its
+    # Jacobian when alpha, and with it M_f, moved (fda_native.JACOBIAN_ALPHA_CHANGE)
     for key in ("rms_acc_z_m_s2", "rms_acc_z_dyn_m_s2", "a_w_rms_m_s2"):
         for pos in ("front", "centre", "rear"):
             assert_allclose(b[key][pos], a[key][pos], rtol=tol,

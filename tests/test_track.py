@@ -1,5 +1,7 @@
 """Track excitation: spectra, random-phase synthesis, Test Track 3 layout, per-wheel excitation."""
 
+import re
+
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
@@ -379,14 +381,19 @@ def test_section_table_of_test_track_3():
     assert "0.0000 -> 0.1176" in line and "0 -> -170" in line, line
 
 
-def test_rail_inputs_fade_in_blocks_and_rates():
+@pytest.mark.parametrize("start_x", [None, 1000.0])
+def test_rail_inputs_fade_in_blocks_and_rates(start_x):
     # the run's inputs: rail heights under every wheel at t_k = k h, the irregularities
     # faded in by the raised cosine 1/2 (1 - cos(pi t / T)) over T, the geometry not; in
-    # blocks equal to all at once; rates the time derivatives (central differences)
+    # blocks equal to all at once; rates the time derivatives (central differences).
+    # T = 0.8 s, not 1 s, so that T and 1/T differ; start_x = 1000 m starts the run in
+    # the left curve and the crest, where the geometry under the fade-in is not zero
     from ngt_fullcar.track import RailInputs, rail_inputs
     tp, veh = TrackParams(), VehicleParams()
+    if start_x is not None:
+        tp = tp.replace(start_x=start_x)
     wx = veh.wheelset_x
-    h, n, T, sw = 1e-3, 3000, 1.0, veh.contact_semi_width
+    h, n, T, sw = 1e-3, 3000, 0.8, veh.contact_semi_width
     t, z, dz, exc = rail_inputs(tp, wx, 100.0, 3.0, 4, n, h, T, sw)
     assert t.shape == (n + 1,) and z.shape == (n + 1, 8) and dz.shape == (n + 1, 8)
     assert_allclose(t[[0, -1]], [0.0, n * h], rtol=0, atol=1e-15)
@@ -396,7 +403,8 @@ def test_rail_inputs_fade_in_blocks_and_rates():
     ramp = np.where(t < T, 0.5 * (1 - np.cos(np.pi * np.clip(t / T, 0, 1))), 1.0)[:, None]
     assert_allclose(z[:, 0::2], gl + ramp * (zl - gl), rtol=0, atol=1e-15, err_msg="left, faded")
     assert_allclose(z[:, 1::2], gr + ramp * (zr - gr), rtol=0, atol=1e-15, err_msg="right, faded")
-    assert np.abs(z[0] - np.column_stack([gl, gr])[0]).max() == 0.0   # starts on the geometry
+    # starts on the geometry, exactly (columns wheelset-major: left, right, left, ...)
+    assert np.abs(z[0, 0::2] - gl[0]).max() == 0.0 and np.abs(z[0, 1::2] - gr[0]).max() == 0.0
     src = RailInputs(tp, wx, 100.0, 3.0, 4, n, h, T, sw)
     parts = np.vstack([src.block(k, k + 700, rates=True) for k in range(0, n + 1, 700)])
     # (the interpolation of the track grid in blocks: round-off only)
@@ -443,3 +451,212 @@ def test_straight_layout_of_any_length():
     assert len(rows) == 1 and rows[0]["length_m"] == 500.0
     assert rows[0]["plan"] == "straight" and rows[0]["profile"] == "level"
     assert geo.straight().length == geo.TEST_TRACK_3_LENGTH
+
+
+# --------------------------------------------------------------------------
+# the exact one-line messages of bad input, and the edges of the time range
+# (the mutation run: a check that names the wrong parameter, or none, passed a test
+# that only searched for the name anywhere in the message)
+# --------------------------------------------------------------------------
+
+POS = "is not allowed: must be a finite number > 0"
+
+
+def _exc_args(**kw):
+    args = dict(track=TrackParams(), wheel_x=WX, speed=V, duration=10.0, seed=1)
+    args.update(kw)
+    return args
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: build_excitation(**_exc_args(track="high")), r"track must be a TrackParams"),
+    (lambda: build_excitation(**_exc_args(speed=0.0)), rf"speed = 0\.0 {POS}"),
+    (lambda: build_excitation(**_exc_args(duration=-2.0)), rf"duration = -2\.0 {POS}"),
+    (lambda: build_excitation(**_exc_args(), semi_width=0.0), rf"semi_width = 0\.0 {POS}"),
+    (lambda: build_excitation(**_exc_args(wheel_x=[])),
+     r"wheel_x = \[\] is not allowed: must be a non-empty list of finite positions \[m\]"),
+    (lambda: rail_irregularities(TrackParams(), 1, 0.0), rf"length = 0\.0 {POS}"),
+    (lambda: rail_irregularities(TrackParams(), 1, 100.0, -0.75), rf"semi_width = -0\.75 {POS}"),
+    (lambda: layout("tt3"), r"layout = 'tt3' is not allowed: must be one of test-track-3, straight"),
+    (lambda: german_psd("medium", 1.0), r"quality = 'medium' is not allowed: must be one of "),
+    (lambda: random_profile([0.0]), r"x must be a 1-D grid of at least 2 positions \[m\]"),
+    (lambda: random_profile([0.0, 1.0, 3.0]), r"x must be uniformly spaced and increasing"),
+    (lambda: random_profile([0.0, 0.0]), r"x must be uniformly spaced and increasing"),
+])
+def test_bad_input_is_the_exact_one_line_message(call, message):
+    with pytest.raises(ParameterError) as err:
+        call()
+    assert re.fullmatch(message + r".*", str(err.value)), str(err.value)
+    assert str(err.value).startswith(message.split(" ")[0].replace("\\", "")), str(err.value)
+
+
+def test_psd_unit_names_its_parameter():
+    from ngt_fullcar.track import psd_unit
+    with pytest.raises(ParameterError, match=r"^psd = 'pink' is not allowed: must be one of "):
+        psd_unit("pink")
+
+
+def test_seed_zero_is_a_seed_and_a_bool_is_not():
+    from ngt_fullcar.track.irregularities import check_seed
+    assert check_seed(0) == 0 and check_seed(np.int64(3)) == 3
+    for bad in (True, -1, 1.5, "1"):
+        with pytest.raises(ParameterError, match=r"^seed = "):
+            check_seed(bad)
+
+
+def test_excitation_defaults_and_semi_width_reach_the_rails():
+    # the contact-point half distance defaults to 0.75 m (standard gauge: 1500 mm between
+    # the contact points); the crosslevel angle phi splits the rails by +-b phi, so the
+    # left-right difference scales with b exactly
+    a = build_excitation(TrackParams(), WX, V, 5.0, seed=2)
+    assert a.semi_width == 0.75
+    b = build_excitation(TrackParams(), WX, V, 5.0, seed=2, semi_width=0.5)
+    t = np.linspace(0.0, 5.0, 11)
+    (al, ar), (bl, br) = a.heights(t), b.heights(t)
+    ga, gb = (build_excitation(TrackParams(irregularities=False), WX, V, 5.0, seed=2, semi_width=w)
+              for w in (0.75, 0.5))
+    (gal, gar), (gbl, gbr) = ga.heights(t), gb.heights(t)
+    assert_allclose((bl - gbl) - (br - gbr), (0.5 / 0.75) * ((al - gal) - (ar - gar)), rtol=1e-9,
+                    err_msg="irregular left-right difference = 2 b phi")
+    assert_allclose((bl - gbl) + (br - gbr), (al - gal) + (ar - gar), rtol=1e-9,
+                    err_msg="the vertical irregularity does not depend on b")
+    # the stored grids are the rails the wheels run on: at grid points inside the range,
+    # heights and slopes interpolate exactly to them
+    s = a.x_grid[5:-5:97]
+    zl, zr = a._irr(s).T
+    gl, gr = a.layout.rail_heights(s)
+    sl, sr = a.layout.rail_slopes(s)
+    i = np.searchsorted(a.x_grid, s)
+    assert_allclose(a.z_left_grid[i], zl + gl, rtol=0, atol=1e-15, err_msg="z_left_grid")
+    assert_allclose(a.z_right_grid[i], zr + gr, rtol=0, atol=1e-15, err_msg="z_right_grid")
+    d = a._irr(s, 1).T
+    assert_allclose(a.dz_left_grid[i], d[0] + sl, rtol=0, atol=1e-15, err_msg="dz_left_grid")
+    assert_allclose(a.dz_right_grid[i], d[1] + sr, rtol=0, atol=1e-15, err_msg="dz_right_grid")
+    assert_allclose(0.5 * (a.z_left_grid - a.z_right_grid) - 0.5 * a.cant_grid,
+                    0.75 * a.crosslevel_grid, rtol=0, atol=1e-15, err_msg="crosslevel grid")
+    assert_allclose(a.z_vertical_grid, 0.5 * (a.z_left_grid + a.z_right_grid) - a.z_design_grid,
+                    rtol=0, atol=1e-15, err_msg="vertical grid")
+    off = build_excitation(TrackParams(irregularities=False, geometry=False), WX, V, 5.0, seed=2)
+    for g in (off.z_vertical_grid, off.crosslevel_grid, off.z_left_grid, off.dz_left_grid):
+        assert_array_equal(g, np.zeros(off.x_grid.size))
+
+
+def test_time_range_of_an_excitation_is_its_grid():
+    # the grid covers every wheel from t = 0 to the duration plus GRID_MARGIN on both
+    # sides: heights work at both ends of the stated range, and 1 cm beyond is refused
+    from ngt_fullcar.track import GRID_MARGIN
+    tp, dur = TrackParams(), 4.0
+    e = build_excitation(tp, WX, V, dur, seed=1)
+    lo, hi = e.x_grid[0], e.x_grid[-1]
+    tmin = (lo - tp.start_x - min(WX)) / V
+    tmax = (hi - tp.start_x - max(WX)) / V
+    # the grid is the margin rounded out to whole steps dx
+    assert -GRID_MARGIN / V - tp.dx / V <= tmin <= -GRID_MARGIN / V
+    assert dur + GRID_MARGIN / V <= tmax <= dur + GRID_MARGIN / V + tp.dx / V
+    for t in (tmin, tmax, 0.0, dur):
+        zl, zr = e.heights(t)
+        assert zl.shape == (len(WX),) and np.all(np.isfinite(zl)) and np.all(np.isfinite(zr))
+    for t in (tmin - 0.01 / V, tmax + 0.01 / V):
+        with pytest.raises(ParameterError) as err:
+            e.heights(t)
+        m = re.fullmatch(r"t = \[(\S+), (\S+)\] s is not allowed: must lie in \[(\S+), (\S+)\] s, "
+                         r"the excitation's time range", str(err.value))
+        assert m, str(err.value)
+        assert_allclose([float(m.group(3)), float(m.group(4))], [tmin, tmax], rtol=1e-5,
+                        err_msg="the stated range")
+
+
+def test_design_vertical_acceleration_shape_and_car_position():
+    # off the geometry it is zero in the shape of t; on it, the car centre (x_car = 0 by
+    # default) and a point 5 m ahead see the same curve 5 m / v earlier
+    e = build_excitation(TrackParams(geometry=False), WX, V, 5.0, seed=1)
+    assert_array_equal(e.design_vertical_acceleration(np.zeros(7)), np.zeros(7))
+    g = build_excitation(TrackParams(irregularities=False), WX, 70.0, 60.0, seed=1)
+    t = np.linspace(13.0, 20.0, 8)          # the crest, 900-2100 m, at 70 m/s
+    assert_allclose(g.design_vertical_acceleration(t),
+                    g.design_vertical_acceleration(t, 0.0), rtol=0, atol=0)
+    assert_allclose(g.design_vertical_acceleration(t - 5.0 / 70.0, 5.0),
+                    g.design_vertical_acceleration(t), rtol=1e-9, atol=1e-12)
+
+
+def test_test_track_3_sections_and_their_exits():
+    # every plan and profile section of Test Track 3 by name, in order (the names appear
+    # in the report's section table), and the exit transitions of both curves, which
+    # return curvature and cant linearly to zero over 510 m (Table B.1)
+    lay = layout("test-track-3")
+    assert lay.name == "test-track-3"
+    assert [q.kind for q in lay.plan] == [
+        "straight", "transition (clothoid)", "curve left R 8500", "transition (clothoid)",
+        "intermediate straight", "transition (clothoid)", "curve right R 8500",
+        "transition (clothoid)", "final straight"]
+    assert [q.kind for q in lay.vertical] == [
+        "level", "vertical curve (crest)", "constant slope (down)", "vertical curve (sag)",
+        "level", "vertical curve (sag)", "constant slope (up)", "vertical curve (crest)", "level"]
+    k, c = 1 / 8500, 0.170
+    for a, sign in ((3770.0, 1.0), (9140.0, -1.0)):      # exits of the left and right curve
+        s = a + np.array([0.0, 127.5, 255.0, 509.999])
+        share = 1 - (s - a) / 510.0
+        assert_allclose(lay.curvature(s), sign * k * share, rtol=1e-9, atol=1e-15,
+                        err_msg=f"curvature of the exit at {a} m")
+        assert_allclose(lay.cant(s), -sign * c * share, rtol=1e-9, atol=1e-12,
+                        err_msg=f"cant of the exit at {a} m")
+        assert_allclose(lay.cant_slope(a + 100.0), sign * c / 510.0, rtol=1e-12,
+                        err_msg="cant slope")
+        assert_allclose(lay.cant([a + 510.0, a + 600.0]), 0.0, atol=1e-15)
+    # the slope functions are zero outside the track and at its ends as defined
+    assert_allclose(lay.cant_slope([-1.0, 0.0, 13000.0, 13001.0]), 0.0, atol=0)
+    assert_allclose(lay.cant_slope(0.5), 0.0, atol=0, err_msg="straight at the start")
+    assert_allclose(lay.vertical_curvature([-1.0, 0.0, 0.5, 13000.0, 13001.0]), 0.0, atol=0)
+    assert_allclose(lay.cant_slope(260.5), -c / 510.0, rtol=1e-12, err_msg="entry ramp")
+
+
+def test_section_table_text_rows():
+    # the fixed-width rows in the table's units (1/km, mm, %), hand-converted from Table B.1:
+    # one constant row and one ramp per column, and zeros printed as 0 (never -0)
+    text = layout("test-track-3").format_table()
+    lines = text.splitlines()
+    assert lines[0] == ("layout 'test-track-3': 13000 m "
+                        "(cant = z_left - z_right; curvature > 0 turns left)")
+    head = lines[1]
+    assert head.split() == ["start", "s", "[m]", "length", "[m]", "plan", "curvature", "[1/km]",
+                            "cant", "[mm]", "gradient", "[%]", "profile", "z0", "[m]"]
+    assert lines[2] == "-" * len(head)
+    row = {ln.split()[0]: ln for ln in lines[3:] if ln.strip()}
+    assert row["770"].split()[:2] == ["770", "130"]
+    assert "0.1176 " in row["770"] and "0.1176 ->" not in row["770"] and " -170 " in row["770"]
+    assert "0.1176 -> 0.0000" in row["3770"] and "-170 -> 0" in row["3770"]
+    assert "0.00 -> -1.00" in row["900"] and "-1.00 " in row["2100"]
+    assert "-0.0000" not in text and "-0 " not in text and "-0.00 " not in text
+
+
+def test_a_run_longer_than_the_synthesis_length_gets_its_own_period():
+    # up to SYNTHESIS_LENGTH (13 km) every run sees the same periodic profile; a longer
+    # one (110 s at 440 km/h: 13.4 km) is synthesized over its whole grid, from s = 0 to
+    # its last point, so nothing repeats within it
+    from ngt_fullcar.track import SYNTHESIS_LENGTH
+    tp = TrackParams()
+    e = build_excitation(tp, WX, V, 110.0, seed=3)
+    k = np.rint(e.x_grid / tp.dx).astype(int)
+    period = (k[-1] + 1) * tp.dx
+    assert period > SYNTHESIS_LENGTH
+    irr = rail_irregularities(tp, 3, period)
+    assert irr.n == k[-1] + 1
+    assert_array_equal(e.z_vertical_grid, irr.vertical[np.mod(k, irr.n)])
+    assert_array_equal(e.crosslevel_grid, irr.crosslevel[np.mod(k, irr.n)])
+    short = build_excitation(tp, WX, V, 10.0, seed=3)
+    ref = rail_irregularities(tp, 3, SYNTHESIS_LENGTH)
+    ks = np.rint(short.x_grid / tp.dx).astype(int)
+    assert_array_equal(short.z_vertical_grid, ref.vertical[np.mod(ks, ref.n)])
+
+
+def test_rail_irregularities_grid_and_rails():
+    # n = length / dx points when the length is a whole number of steps (the period), at
+    # least 2; the rails are z_v +- b phi with the b passed in
+    tp = TrackParams()
+    irr = rail_irregularities(tp, 3, 100.0, 0.5)
+    assert irr.n == 1000 and irr.dx == tp.dx and irr.semi_width == 0.5
+    assert_allclose(irr.left, irr.vertical + 0.5 * irr.crosslevel, rtol=0, atol=0)
+    assert_allclose(irr.right, irr.vertical - 0.5 * irr.crosslevel, rtol=0, atol=0)
+    assert rail_irregularities(tp, 3, 100.05).n == 1001        # rounded up to whole steps
+    assert rail_irregularities(tp, 3, 0.15).n == 2
+    assert rail_irregularities(tp, 3, 100.0).semi_width == 0.75

@@ -39,6 +39,15 @@ import exudyn as exu
 from ..fda import ControllerState, FDAParams, actuator_power, controller_step
 from ._exu import ESYM, OVT, Builder, sparse_matrix, unique_prefix
 
+#: relative change of alpha since the last Jacobian update above which the controller
+#: asks for a new one. The modified-Newton Jacobian holds M_f(alpha) of its update; with
+#: one Newton iteration per step (tolerance 1e-2) a stale M_f leaves an error in the
+#: plunger acceleration about proportional to the change. Measured (case 5, skyhook,
+#: 20 s): no update drifts the rms floor acceleration by 0.6-1.1 % from the converged
+#: solution (Newton tolerance 1e-8) and made native part from the FMU by 1.1 %; 0.1
+#: leaves 0.05 %, 0.05 leaves 0.03 % at 1.36x the wall time of no update
+JACOBIAN_ALPHA_CHANGE = 0.05
+
 
 @dataclass
 class NativeFDA:
@@ -203,6 +212,7 @@ class NativeController:
         self._trip = np.zeros((4, 3))
         self._trip[:, :2] = [[2, 2], [2, 3], [3, 2], [3, 3]]
         self._alpha_set = self.state.alpha.copy()   # alpha whose M_f the solver has
+        self._alpha_jac = self.state.alpha.copy()   # alpha of the last Jacobian update
 
     def initialize(self) -> None:
         """After ``mbs.Assemble()``: the ODE2 indices of the car-side and plunger coordinates."""
@@ -221,6 +231,9 @@ class NativeController:
         cq = fda.C_q_of(a1)
         r = fda.rho_A_l
         trip = self._trip
+        if np.any(np.abs(a1 / self._alpha_jac - 1.0) > JACOBIAN_ALPHA_CHANGE):
+            self.mbs.solverSignalJacobianUpdate = True
+            self._alpha_jac = a1.copy()
         for i, f in enumerate(self.fdas):
             if a1[i] != self._alpha_set[i]:   # at a limit alpha rests: nothing to write
                 trip[:, 2] = (M[i, 0, 0], M[i, 0, 1], M[i, 1, 0], M[i, 1, 1])
