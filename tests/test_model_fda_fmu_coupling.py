@@ -61,22 +61,36 @@ def test_quarter_car_fmu_matches_native():
         assert r["nrms_acc"] < LIMITS["nrms"], r
 
 
-def test_compiled_bank_equals_the_python_loop():
-    """The C step of the coupling (model/fmu_bank.c) against its Python twin: bit for bit."""
+def test_compiled_bank_equals_the_python_loop(monkeypatch):
+    """The C step of the coupling (model/fmu_bank.c) against its Python twin: bit for bit.
+
+    Each run counts which step it took: until 2026-12-17 a run's pre-step function held
+    the Python step from before the coupling chose the compiled one, so every run (and
+    this test) used the Python loop while reporting ``compiled_bank``.
+    """
     import ngt_fullcar.model.fda_fmu_coupling as C
+    from ngt_fullcar.model.fda_fmu import FDAFmuBank
     from helpers import run_case
+    calls = {"step_state": 0, "step_bound": 0}
+    for name in calls:
+        orig_step = getattr(FDAFmuBank, name)
+
+        def counted(self, *a, _f=orig_step, _n=name, **k):
+            calls[_n] += 1
+            return _f(self, *a, **k)
+        monkeypatch.setattr(FDAFmuBank, name, counted)
     p = ModelParams.from_dict({"run": {"duration": 6.0}})
     c = run_case("case4", "fmu", p)
+    n_steps = round(6.0 / p.solver.step)
+    assert calls == {"step_state": 0, "step_bound": n_steps}, calls
     orig = C.FmuCoupling.__init__
 
     def python_only(self, *a, **k):
         k["use_c"] = False
         orig(self, *a, **k)
-    C.FmuCoupling.__init__ = python_only
-    try:
-        py = run_case("case4", "fmu", p)
-    finally:
-        C.FmuCoupling.__init__ = orig
+    monkeypatch.setattr(C.FmuCoupling, "__init__", python_only)
+    py = run_case("case4", "fmu", p)
+    assert calls == {"step_state": n_steps, "step_bound": n_steps}, calls
     assert c.summary["fmu"]["compiled_bank"] is True and py.summary["fmu"]["compiled_bank"] is False
     for k in ("acc_z_centre", "fda_s_rel", "fda_plunger_force", "wheel_force"):
         assert np.array_equal(c.series[k], py.series[k]), k

@@ -222,6 +222,7 @@ class FmuCoupling:
         self._rec_v = np.zeros(((n_steps or 0) + 2, self.n, 2)) if self.active else None
         self._k = 0
         self._setters = [ESYM.variables.Get(v).SetValue for pair in var_names for v in pair]
+        self._step = self._pre_step_py
 
     @classmethod
     def for_full_car(cls, model, fda: FDAParams, fmu_path, step: float,
@@ -258,7 +259,7 @@ class FmuCoupling:
         y = self.bank.initialize(0.0, u)
         if self.compiled:
             self._bq, self._bqd, self._bqdd = self.bank.bind_state(len(q), self.h)
-            self.pre_step = self._pre_step_c
+            self._step = self._pre_step_c
         self._apply(0.0, y)
 
     def _apply(self, t: float, y: np.ndarray) -> None:
@@ -280,7 +281,14 @@ class FmuCoupling:
         self._k = k + 1
 
     def pre_step(self, t_next: float) -> None:
-        """Step the FMUs from t_next - h to t_next with the state of t_next - h."""
+        """Step the FMUs from t_next - h to t_next with the state of t_next - h.
+
+        The Exudyn pre-step function holds this bound method from before
+        :meth:`initialize`, which chooses the compiled or the Python step.
+        """
+        self._step(t_next)
+
+    def _pre_step_py(self, t_next: float) -> None:
         q, qd, qdd = self._state()
         self._apply(t_next, self.bank.step_state(q, qd, qdd, t_next - self.h, self.h))
 
