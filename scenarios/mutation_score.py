@@ -2,6 +2,11 @@
 suite on the modules whose errors the physics tests must catch.
 
     python scenarios/mutation_score.py [--set core|coupling] [--jobs N] [--keep DIR]
+                                       [--max-minutes M] [--recheck-survivors]
+
+A long run can be split: ``--keep DIR --max-minutes M`` stops after M minutes and the next
+run with the same DIR goes on; ``--recheck-survivors`` copies the current tests into DIR
+and tests the surviving mutants again (after tests were written for them).
 
 mutmut (``[tool.mutmut]`` in pyproject.toml; ``pip install -e ".[mutation]"``) mutates,
 in a scratch copy of the repository, the modules of one set and runs, for each mutant,
@@ -98,6 +103,49 @@ EQUIVALENT = [
      "RailInputs.block clips the end step at n_steps + 1"),
     (r"dl, dr = self\.exc\.rates\(t\) if rates else", r"if \(rates\) or True else",
      "the rates are then computed and not returned: the heights are the same"),
+    (r"np\.clip\(t / self\.fade_in, 0\.0, 1\.0\)",
+     r"np\.clip\(t / self\.fade_in, (None, 1\.0|0\.0, None|0\.0, 2\.0)\)",
+     "x only enters the rate where 0 <= t < fade_in, where it lies in [0, 1) anyway"),
+    (r"np\.where\(t < self\.fade_in", r"np\.where\(t <= self\.fade_in",
+     "at t = fade_in the rate term is sin(pi) = 1e-16 of its scale: zero either way"),
+    (r"t\[0\] < self\.fade_in", r"t\[0\] <= self\.fade_in",
+     "a block starting at t = fade_in has ramp 1: faded and unfaded heights agree"),
+    (r"if track\.irregularities and fade_in > 0", r"if track\.irregularities (or fade_in > 0|and fade_in >= 0)",
+     "the reference this adds (no irregularities, or fade_in = 0 and never used) gives the "
+     "same heights as the unfaded ones"),
+    (r"np\.min\(s\) < lo - 1e-9", r"np\.min\(s\) <= lo - 1e-9",
+     "differs only at s exactly 1e-9 m below the grid"),
+    (r"np\.max\(s\) > hi \+ 1e-9", r"np\.max\(s\) >= hi \+ 1e-9",
+     "differs only at s exactly 1e-9 m beyond the grid"),
+    (r"nb = n_period // 2 \+ 1", r"nb = n_period // (3 \+ 1|2 - 1|2 \+ 2)$",
+     "the bins added or dropped are shorter than 3 dx, outside every band (lambda_min >= 4 "
+     "dx): they carry no amplitude, and the bins in band draw the same phases"),
+    (r"lam = np\.where\(k > 0, 2 \* np\.pi / np\.where\(k > 0, omega, 1\.0\), np\.inf\)",
+     r"lam = np\.where\(k >?=? ?[01], 2 \* np\.pi / np\.where\(k >=? 0, omega, [12]\.0\), np\.inf\)",
+     "only the wavelength of the 0 Hz bin changes, which the band excludes (k > 0)"),
+    (r'with np\.errstate\(divide="ignore"\)', r"with np\.errstate\(divide=None\)",
+     "only whether numpy warns about the 0 Hz bin's division by zero"),
+    (r"& \(k > 0\) & \(2 \* k < n_period\)",
+     r"& \(k (>= 0|> 1)\) & \(2 \* k < n_period\)|& \(k > 0\) & \((2 / k|3 \* k) < n_period\)|"
+     r"& \(k > 0\) & \(2 \* k <= n_period\)",
+     "the bins added or dropped (0 Hz, the period itself, 4 lambda_max long, those above "
+     "N/3 and the Nyquist bin) all lie outside every band"),
+    (r"np\.asarray\(spectrum\(omega\[band\]\), float\)",
+     r"np\.asarray\(spectrum\(omega\[band\]\), (None|)\)", "the spectra return floats"),
+    (r"w2 \* \(a2 \+ w2 \* a4\)", r"w2 \* \(a2 \+ w2 / a4\)",
+     "a4 = 1.0 in Table C.1: x * 1 = x / 1"),
+    (r"irfft\(sfft\.rfft\(ext\) \* weighting_gain\(weighting, f\), 2 \* n\)",
+     r"irfft\(sfft\.rfft\(ext\) \* weighting_gain\(weighting, f\), (None|)\)",
+     "ext has the even length 2 n, irfft's default output length for its spectrum"),
+    (r"abs\(v\) < 1e-6 else v", r"abs\(v\) <= 1e-6 else v",
+     "differs only for a value of exactly 1e-6 in the table's units"),
+    (r"abs\(x - y\) < 1e-12 else", r"abs\(x - y\) <= 1e-12 else",
+     "differs only for ends exactly 1e-12 apart"),
+    (r'np\.clip\(np\.searchsorted\(starts, s, side="right"\) - 1, 0, starts\.size - 1\)',
+     r'np\.clip\(np\.searchsorted\(starts, s, side="right"\) - 1, 0, (None|starts\.size \+ 1)\)',
+     "searchsorted(...) - 1 is at most size - 1: the upper clip never acts"),
+    (r"assert abs\(vend - self\.length\) < 1e-9", r"assert abs\(vend - self\.length\) <= 1e-9",
+     "differs only for lengths exactly 1e-9 m apart"),
 ]
 
 
@@ -132,8 +180,25 @@ def _module(mutant: str, modules: dict[str, str]) -> str:
     return "other"
 
 
+def _show(work: Path, mutmut: str, mutant: str) -> str:
+    """The mutant's diff: in this process through mutmut's own function (30 ms), else
+    ``mutmut show`` (a process per mutant: seconds each, minutes for a whole run)."""
+    module = re.split(r"\.x_|\.x\u01c1", mutant, maxsplit=1)[0]
+    path = Path(*module.split(".")).with_suffix(".py")
+    here = os.getcwd()
+    try:
+        from mutmut.mutation.diff_apply import get_diff_for_mutant  # mutmut >= 3.3, < 4
+        os.chdir(work)
+        return get_diff_for_mutant(mutant, path=path)
+    except Exception:  # another mutmut layout: its command line
+        return subprocess.run([mutmut, "show", mutant], cwd=work, capture_output=True,
+                              text=True).stdout
+    finally:
+        os.chdir(here)
+
+
 def _diff(work: Path, mutmut: str, mutant: str) -> tuple[str, str]:
-    out = subprocess.run([mutmut, "show", mutant], cwd=work, capture_output=True, text=True).stdout
+    out = _show(work, mutmut, mutant)
     minus = " ".join(l[1:].strip() for l in out.splitlines() if l.startswith("-") and not l.startswith("---"))
     plus = " ".join(l[1:].strip() for l in out.splitlines() if l.startswith("+") and not l.startswith("+++"))
     return minus, plus
@@ -175,6 +240,29 @@ def _run_mutmut(mutmut: str, work: Path, jobs: int, max_minutes: float | None) -
         return True
 
 
+def _recheck_survivors(work: Path) -> int:
+    """Copy the current tests into ``work`` and mark every surviving mutant there as not
+    tested, so mutmut tests it again against them. Returns how many."""
+    import json
+    for dst in (work / "tests", work / "mutants" / "tests"):
+        if dst.parent.is_dir():
+            shutil.copytree(REPO / "tests", dst, dirs_exist_ok=True,
+                            ignore=shutil.ignore_patterns("__pycache__"))
+    n = 0
+    for meta in (work / "mutants").rglob("*.py.meta"):
+        data = json.loads(meta.read_text())
+        codes = data.get("exit_code_by_key", {})
+        again = [k for k, v in codes.items() if v == 0]
+        for k in again:
+            codes[k] = None
+        if again:
+            tmp = meta.with_suffix(".tmp")
+            tmp.write_text(json.dumps(data, indent=4))
+            os.replace(tmp, meta)
+            n += len(again)
+    return n
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--set", default="core", choices=sorted(SETS),
@@ -185,6 +273,9 @@ def main(argv=None) -> int:
                          "(with --keep, the next run goes on where this one stopped; 0: only "
                          "score what earlier runs in --keep tested)")
     ap.add_argument("--keep", default=None, metavar="DIR", help="work in DIR and keep it")
+    ap.add_argument("--recheck-survivors", action="store_true",
+                    help="with --keep: copy the current tests into DIR and test its "
+                         "surviving mutants again")
     ap.add_argument("--out", default=str(REPO / "results"), metavar="DIR")
     args = ap.parse_args(argv)
     chosen = SETS[args.set]
@@ -198,6 +289,8 @@ def main(argv=None) -> int:
         print(f"mutation_score: mutmut not found at {mutmut}: install it with "
               "pip install -e '.[mutation]' (mutmut >= 3.3, < 4)", file=sys.stderr)
         return 2
+    if args.recheck_survivors:
+        print(f"mutation_score: {_recheck_survivors(work)} surviving mutants to test again")
     t0 = time.time()
     stopped = _run_mutmut(mutmut, work, args.jobs, args.max_minutes)
     wall = time.time() - t0

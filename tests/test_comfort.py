@@ -442,9 +442,9 @@ def test_wz_spectral_of_tones_on_the_band_edges():
                     ((125 * _b_v(0.5) * A1) ** 3 + (125 * _b_v(30.0) * A2) ** 3) ** 0.1,
                     rtol=1e-9, err_msg="lateral")
     # a band reaching past Nyquist keeps the lines below fs/2 (40 and 60 Hz here) and
-    # drops the Nyquist line itself, whose amplitude 2|X|/N is not a sine's
-    y = _tone(40.0, A3) + _tone(60.0, A3) + A3 * np.cos(np.pi * np.arange(x.size))
-    want = ((100 * _b_v(40.0) * A3) ** 3 + (100 * _b_v(60.0) * A3) ** 3) ** 0.1
+    # drops the Nyquist line itself, whose amplitude 2|X|/N is not a sine's (80 Hz: above fs/3)
+    y = _tone(40.0, A3) + _tone(80.0, A3) + A3 * np.cos(np.pi * np.arange(x.size))
+    want = ((100 * _b_v(40.0) * A3) ** 3 + (100 * _b_v(80.0) * A3) ** 3) ** 0.1
     assert_allclose(c.wz_spectral(y, FS, band_hz=(0.5, 200.0)), want, rtol=1e-9,
                     err_msg="up to, not including, Nyquist")
     assert_allclose(c.wz_spectral(_tone(0.75, A1), FS, band_hz=(0.7, 0.8)),
@@ -486,8 +486,21 @@ def test_running_and_block_rms_edges():
     (lambda: c.iso_filter("wz"), "weighting = 'wz' is not allowed"),
     (lambda: c.en12299_nmv(None, None, None, FS), "az is required for N_MV"),
     (lambda: c.continuous_comfort(np.zeros(4000), FS, "w"), "axis = 'w' is not allowed"),
+    (lambda: c.weighting_gain("wq", 1.0), "weighting = 'wq' is not allowed: must be one of "),
+    (lambda: c.weighted(np.zeros(4000), FS, "wq"), "weighting = 'wq' is not allowed"),
+    (lambda: c.wz(np.zeros(4000), 0.0), "fs = 0.0 is not allowed: must be a finite number > 0"),
+    (lambda: c.wz(np.zeros(4000), 100.0), "fs = 100.0 Hz is not allowed: must be >= 160 Hz "
+                                          "(Nyquist must reach 80 Hz, the top of the comfort band)"),
+    (lambda: c.wz(np.zeros((2, 4000)), FS), "a must be a 1-D acceleration series [m/s^2]"),
+    (lambda: c.wz(np.zeros(999), FS), "a = 999 samples (4.995 s) is too short: must be >= 5 s "
+                                      "at fs = 200 Hz"),
 ])
 def test_comfort_bad_input_is_the_exact_message(call, message):
     with pytest.raises(ParameterError) as err:
         call()
     assert str(err.value).startswith(message), str(err.value)
+
+
+def test_a_record_of_exactly_the_shortest_length_is_accepted():
+    # 5 s at 200 Hz = 1000 samples is the shortest record (one comfort block)
+    assert c.wz(np.zeros(1000), FS) == 0.0

@@ -413,7 +413,10 @@ def test_rail_inputs_fade_in_blocks_and_rates(start_x):
     assert src.block(n - 1, n + 50).shape[0] == 2                        # clipped at the end
     cd = (z[2:] - z[:-2]) / (2 * h)
     # central differences err by (w h)^2 / 6 = 0.7 % for the 3 m waves at 100 m/s: 1.5 %
-    assert_allclose(dz[1:-1], cd, rtol=0, atol=1.5e-2 * np.abs(dz).max(), err_msg="rates")
+    # of the differences' own largest value (not of the rates under test: an infinite
+    # rate made that tolerance infinite, and the mutation run found it)
+    assert np.all(np.isfinite(dz)), "rates not finite"
+    assert_allclose(dz[1:-1], cd, rtol=0, atol=1.5e-2 * np.abs(cd).max(), err_msg="rates")
 
 
 def test_psd_units():
@@ -510,6 +513,22 @@ def test_excitation_defaults_and_semi_width_reach_the_rails():
     # left-right difference scales with b exactly
     a = build_excitation(TrackParams(), WX, V, 5.0, seed=2)
     assert a.semi_width == 0.75
+    from ngt_fullcar.track import Excitation, RailInputs
+    assert Excitation(TrackParams(), WX, V, 5.0, 2).semi_width == 0.75
+    # RailInputs passes its semi_width on: after the fade-in its heights are the
+    # excitation's with that b
+    src = RailInputs(TrackParams(), WX, V, 5.0, 2, 4000, 1.25e-3, 0.5, 0.5)
+    assert_allclose(src.block(1000, 1001)[0, 0::2],
+                    build_excitation(TrackParams(), WX, V, 5.0, seed=2, semi_width=0.5)
+                    .heights(1.25)[0], rtol=0, atol=1e-15, err_msg="semi_width reaches RailInputs")
+    # single steps, an empty block, and a track without irregularities under a fade-in
+    whole = src.block(0, 400, rates=True)
+    assert_allclose(src.block(3, 4, rates=True), whole[3:4], rtol=0, atol=1e-18)
+    assert src.block(5, 5).shape == (0, 8)
+    plain = RailInputs(TrackParams(irregularities=False), WX, V, 5.0, 2, 4000, 1.25e-3, 0.5, 0.75)
+    geo = build_excitation(TrackParams(irregularities=False), WX, V, 5.0, seed=2)
+    assert_allclose(plain.block(0, 10)[:, 0::2], geo.heights(np.arange(10) * 1.25e-3)[0],
+                    rtol=0, atol=0, err_msg="no irregularities: nothing to fade")
     b = build_excitation(TrackParams(), WX, V, 5.0, seed=2, semi_width=0.5)
     t = np.linspace(0.0, 5.0, 11)
     (al, ar), (bl, br) = a.heights(t), b.heights(t)
@@ -570,9 +589,10 @@ def test_design_vertical_acceleration_shape_and_car_position():
     # off the geometry it is zero in the shape of t; on it, the car centre (x_car = 0 by
     # default) and a point 5 m ahead see the same curve 5 m / v earlier
     e = build_excitation(TrackParams(geometry=False), WX, V, 5.0, seed=1)
-    assert_array_equal(e.design_vertical_acceleration(np.zeros(7)), np.zeros(7))
+    z = e.design_vertical_acceleration(np.zeros(7))
+    assert z.shape == (7,) and not np.any(z)          # (assert_array_equal broadcasts a 0-d 0)
     g = build_excitation(TrackParams(irregularities=False), WX, 70.0, 60.0, seed=1)
-    t = np.linspace(13.0, 20.0, 8)          # the crest, 900-2100 m, at 70 m/s
+    t = np.linspace(11.0, 12.0, 201)        # the crest starts at 900 m, 11.43 s at 70 m/s
     assert_allclose(g.design_vertical_acceleration(t),
                     g.design_vertical_acceleration(t, 0.0), rtol=0, atol=0)
     assert_allclose(g.design_vertical_acceleration(t - 5.0 / 70.0, 5.0),
@@ -660,3 +680,150 @@ def test_rail_irregularities_grid_and_rails():
     assert rail_irregularities(tp, 3, 100.05).n == 1001        # rounded up to whole steps
     assert rail_irregularities(tp, 3, 0.15).n == 2
     assert rail_irregularities(tp, 3, 100.0).semi_width == 0.75
+
+
+def test_synthesis_equals_the_sum_of_cosines():
+    # the random-phase method written out without an FFT: z(x) = sum_k A_k cos(w_k x + p_k)
+    # over the bins k of the period N dx whose wavelength 2 pi / w_k lies in the band (both
+    # edges included), A_k = sqrt(2 S(w_k) dw), one phase per bin 0 .. N/2 drawn uniformly
+    # in [0, 2 pi) in bin order (the documented contract: band-independent phases).
+    # N = ceil(4 lambda_max / dx) puts lambda_max = 150 m exactly on bin 4.
+    dx, lmin, lmax, n = 0.25, 3.0, 150.0, 700
+    N = int(np.ceil(4 * lmax / dx))
+    k = np.arange(N // 2 + 1)
+    w = 2 * np.pi * k / (N * dx)
+    with np.errstate(divide="ignore"):
+        lam = 2 * np.pi / w
+    inband = (k > 0) & (lam >= lmin - 1e-9) & (lam <= lmax + 1e-9)
+    assert inband[4] and not inband[3]
+    phase = np.random.default_rng(11).uniform(0.0, 2 * np.pi, size=k.size)
+    A = np.sqrt(2 * erri_psd("vertical-high", w[inband]) * (w[1] - w[0]))
+    x = np.arange(n) * dx
+    arg = np.outer(x, w[inband]) + phase[inband]
+    want = np.cos(arg) @ A
+    dwant = -(np.sin(arg) * w[inband]) @ A
+    z, dz = synthesize(n, dx, "vertical-high", lmin, lmax, np.random.default_rng(11))
+    scale = np.abs(want).max()
+    assert_allclose(z, want, rtol=0, atol=1e-12 * scale, err_msg="profile = sum of cosines")
+    assert_allclose(dz, dwant, rtol=0, atol=1e-12 * np.abs(dwant).max(), err_msg="slope")
+    # one point is a profile; the period must hold the points
+    assert synthesize(1, dx, "vertical-high", lmin, lmax, np.random.default_rng(1))[0].shape == (1,)
+    with pytest.raises(ParameterError) as err:
+        synthesize(0, dx, "vertical-high", lmin, lmax, np.random.default_rng(1))
+    assert str(err.value) == "n = 0 is not allowed: must be >= 1 point"
+    with pytest.raises(ParameterError) as err:
+        synthesize(100, dx, "vertical-high", lmin, lmax, np.random.default_rng(1), n_period=99)
+    assert str(err.value) == "n_period = 99 is not allowed: must be >= n = 100"
+
+
+@pytest.mark.parametrize("args, message", [
+    ((0.0, 150.0, 0.1), f"lambda_min = 0.0 {POS}"),
+    ((3.0, -1.0, 0.1), f"lambda_max = -1.0 {POS}"),
+    ((3.0, 150.0, 0.0), f"dx = 0.0 {POS}"),
+    ((5.0, 5.0, 0.1), "lambda_min = 5.0 is not allowed: must be < lambda_max = 5.0"),
+    ((3.0, 150.0, 0.76), "dx = 0.76 is not allowed: must be <= lambda_min/4 = 0.75 m "
+                         "(at least 4 points per shortest wave)"),
+])
+def test_synthesis_band_checks_are_exact(args, message):
+    lmin, lmax, dx = args
+    with pytest.raises(ParameterError) as err:
+        synthesize(10, dx, "vertical-high", lmin, lmax, np.random.default_rng(1))
+    assert str(err.value).startswith(message), str(err.value)
+    # four points per shortest wave is allowed, exactly
+    assert synthesize(10, 0.75, "vertical-high", 3.0, 150.0, np.random.default_rng(1))[0].size == 10
+
+
+def test_random_profile_depends_on_the_spacing_only_and_a_callable_psd_is_a_psd():
+    from ngt_fullcar.track import random_profile
+    x = np.arange(0.0, 600.0, 0.25)
+    assert_array_equal(random_profile(x + 100.0), random_profile(x))     # only dx matters
+    jitter = x.copy()
+    jitter[10] += 0.25 * 3e-6                                            # 3e-6 of dx: not uniform
+    with pytest.raises(ParameterError, match="uniformly spaced"):
+        random_profile(jitter)
+    z1, d1 = synthesize(500, 0.25, "vertical-high", 3.0, 150.0, np.random.default_rng(2))
+    z2, d2 = synthesize(500, 0.25, lambda w: erri_psd("vertical-high", w), 3.0, 150.0,
+                        np.random.default_rng(2))
+    assert_array_equal(z1, z2)
+    assert_array_equal(d1, d2)
+    z3, _ = synthesize(500, 0.25, lambda w: 4 * erri_psd("vertical-high", w), 3.0, 150.0,
+                       np.random.default_rng(2))
+    assert_allclose(z3, 2 * z1, rtol=1e-12, err_msg="4 x the PSD = 2 x the amplitude")
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: erri_psd("pink", 1.0), "psd = 'pink' is not allowed: must be one of "),
+    (lambda: band_variance("vertical-low", 0.0, 10.0), f"lambda_min = 0.0 {POS}"),
+    (lambda: band_variance("vertical-low", 3.0, 0.0), f"lambda_max = 0.0 {POS}"),
+])
+def test_psd_messages_are_exact(call, message):
+    with pytest.raises(ParameterError) as err:
+        call()
+    assert str(err.value).startswith(message), str(err.value)
+
+
+def test_spectrum_band_messages_are_exact():
+    from ngt_fullcar.track import SpectrumBand
+    for kw, message in [(dict(psd="pink"), "psd = 'pink' is not allowed: must be one of "),
+                        (dict(lambda_min=0.0), f"lambda_min = 0.0 {POS}"),
+                        (dict(lambda_max=0.0), f"lambda_max = 0.0 {POS}"),
+                        (dict(scale=0.0), f"scale = 0.0 {POS}")]:
+        args = dict(psd="vertical-low", lambda_min=3.0, lambda_max=7.0, speed_m_s=1.0)
+        args.update(kw)
+        with pytest.raises(ParameterError) as err:
+            SpectrumBand(args["psd"], args["lambda_min"], args["lambda_max"], args["speed_m_s"],
+                         **({"scale": args["scale"]} if "scale" in args else {}))
+        assert str(err.value).startswith(message), str(err.value)
+    text = SpectrumBand("vertical-low", 3.0, 7.0, 1.0).describe()
+    assert "XX" not in text and not text.endswith(" ") and "level-matched" not in text
+
+
+def test_layout_ends_and_sections_of_a_custom_layout():
+    # a layout of two plan and two profile sections with jumps between them, so that
+    # every section index and every end rule shows: values interpolate linearly inside
+    # a section and hold their end values beyond the track; cant slope and vertical
+    # curvature are zero outside [0, L), the gradient outside [0, L]
+    from ngt_fullcar.track import Layout
+    from ngt_fullcar.track.geometry import PlanSection, VerticalSection
+    lay = Layout("custom", [PlanSection(0.0, 50.0, "a", 0.001, 0.003, 0.02, 0.04),
+                            PlanSection(50.0, 50.0, "b", 0.004, 0.010, 0.05, 0.70)],
+                 [VerticalSection(0.0, 50.0, "p", 0.010, 0.012),
+                  VerticalSection(50.0, 50.0, "q", 0.015, 0.020)])
+    s = np.array([-5.0, 0.0, 25.0, 50.0, 75.0, 100.0, 105.0])
+    assert_allclose(lay.curvature(s), [0.001, 0.001, 0.002, 0.004, 0.007, 0.010, 0.010],
+                    rtol=1e-12, err_msg="curvature")
+    assert_allclose(lay.cant(s), [0.02, 0.02, 0.03, 0.05, 0.375, 0.70, 0.70], rtol=1e-12,
+                    err_msg="cant")
+    assert_allclose(lay.cant_slope(s), [0, 0.02 / 50, 0.02 / 50, 0.65 / 50, 0.65 / 50, 0, 0],
+                    rtol=1e-12, atol=0, err_msg="cant slope")
+    assert_allclose(lay.gradient(s), [0, 0.010, 0.011, 0.015, 0.0175, 0.020, 0],
+                    rtol=1e-12, atol=0, err_msg="gradient")
+    assert_allclose(lay.vertical_curvature(s), [0, 0.002 / 50, 0.002 / 50, 0.005 / 50,
+                                                0.005 / 50, 0, 0], rtol=1e-12, atol=0,
+                    err_msg="vertical curvature")
+    z50 = 0.5 * (0.010 + 0.012) * 50                      # 0.55 m at the profile break
+    z100 = z50 + 0.5 * (0.015 + 0.020) * 50               # 1.425 m at the end
+    assert_allclose(lay.height([-5.0, 0.0, 50.0, 100.0, 105.0]), [0, 0, z50, z100, z100],
+                    rtol=1e-12, atol=1e-15, err_msg="height")
+    rows = lay.table()
+    assert [r["start_m"] for r in rows] == [0.0, 50.0]
+    assert_allclose([rows[0]["curvature_end_1_m"], rows[0]["cant_end_m"], rows[0]["gradient_end"]],
+                    [0.003, 0.04, 0.012], rtol=1e-6, err_msg="a row ends with its own section")
+    row = lay.format_table().splitlines()[4]
+    assert "50 -> 700" in row and "701" not in row, row
+    # plan and profile must have one length (to 1e-9 m)
+    with pytest.raises(AssertionError, match="^plan and profile must have one length$"):
+        Layout("bad", [PlanSection(0.0, 100.0, "a")], [VerticalSection(0.0, 99.5, "p")])
+
+
+def test_entry_transitions_of_test_track_3():
+    # both entry transitions ramp curvature and cant from zero over 510 m (Table B.1)
+    lay = layout("test-track-3")
+    k, c = 1 / 8500, 0.170
+    for a, sign in ((260.0, 1.0), (5630.0, -1.0)):
+        s = a + np.array([0.0, 255.0, 509.999])
+        share = (s - a) / 510.0
+        assert_allclose(lay.curvature(s), sign * k * share, rtol=1e-9, atol=1e-15,
+                        err_msg=f"curvature of the entry at {a} m")
+        assert_allclose(lay.cant(s), -sign * c * share, rtol=1e-9, atol=1e-12,
+                        err_msg=f"cant of the entry at {a} m")
