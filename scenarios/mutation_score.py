@@ -146,6 +146,11 @@ EQUIVALENT = [
      "searchsorted(...) - 1 is at most size - 1: the upper clip never acts"),
     (r"assert abs\(vend - self\.length\) < 1e-9", r"assert abs\(vend - self\.length\) <= 1e-9",
      "differs only for lengths exactly 1e-9 m apart"),
+    (r"^duration, seed, semi_width=semi_width\)$", r"^duration, seed, \)$",
+     "RailInputs' geometry-only reference (irregularities off) does not depend on semi_width"),
+    (r"n: int = 20001\) -> float", r"n: int = 20002\) -> float",
+     "Simpson's rule on 20001 log-spaced points has converged: 20002 gives the same variance "
+     "to 1e-15"),
 ]
 
 
@@ -240,7 +245,7 @@ def _run_mutmut(mutmut: str, work: Path, jobs: int, max_minutes: float | None) -
         return True
 
 
-def _recheck_survivors(work: Path) -> int:
+def _recheck_survivors(work: Path, modules: dict[str, str], keys: list[str] | None) -> int:
     """Copy the current tests into ``work`` and mark every surviving mutant there as not
     tested, so mutmut tests it again against them. Returns how many."""
     import json
@@ -252,7 +257,8 @@ def _recheck_survivors(work: Path) -> int:
     for meta in (work / "mutants").rglob("*.py.meta"):
         data = json.loads(meta.read_text())
         codes = data.get("exit_code_by_key", {})
-        again = [k for k, v in codes.items() if v == 0]
+        again = [k for k, v in codes.items()
+                 if v == 0 and (keys is None or _module(k, modules) in keys)]
         for k in again:
             codes[k] = None
         if again:
@@ -273,9 +279,10 @@ def main(argv=None) -> int:
                          "(with --keep, the next run goes on where this one stopped; 0: only "
                          "score what earlier runs in --keep tested)")
     ap.add_argument("--keep", default=None, metavar="DIR", help="work in DIR and keep it")
-    ap.add_argument("--recheck-survivors", action="store_true",
+    ap.add_argument("--recheck-survivors", nargs="?", const="all", default=None,
+                    metavar="MODULES",
                     help="with --keep: copy the current tests into DIR and test its "
-                         "surviving mutants again")
+                         "surviving mutants again (all, or a comma list such as comfort,track)")
     ap.add_argument("--out", default=str(REPO / "results"), metavar="DIR")
     args = ap.parse_args(argv)
     chosen = SETS[args.set]
@@ -290,7 +297,14 @@ def main(argv=None) -> int:
               "pip install -e '.[mutation]' (mutmut >= 3.3, < 4)", file=sys.stderr)
         return 2
     if args.recheck_survivors:
-        print(f"mutation_score: {_recheck_survivors(work)} surviving mutants to test again")
+        keys = None if args.recheck_survivors == "all" else args.recheck_survivors.split(",")
+        unknown = sorted(set(keys or ()) - set(modules))
+        if unknown:
+            print(f"mutation_score: --recheck-survivors {','.join(unknown)} is not allowed: "
+                  f"must be all or a comma list of {', '.join(modules)}", file=sys.stderr)
+            return 2
+        n = _recheck_survivors(work, modules, keys)
+        print(f"mutation_score: {n} surviving mutants to test again")
     t0 = time.time()
     stopped = _run_mutmut(mutmut, work, args.jobs, args.max_minutes)
     wall = time.time() - t0

@@ -1,7 +1,7 @@
 """Shared fixtures and the two test tiers.
 
-* ``pytest -q`` runs the fast tier (the default; under 90 s on 2 cores; the mutation
-  score is measured on it).
+* ``pytest -q`` runs the fast tier (the default; the mutation score is measured on it;
+  ``-n auto`` spreads it over the cores with pytest-xdist).
 * ``pytest -q --full`` runs everything, the slow end-to-end tests too (what CI runs).
 
 Slow tests carry ``@pytest.mark.slow``; the fast tier *deselects* them (they are not

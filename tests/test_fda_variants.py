@@ -520,3 +520,18 @@ def test_alpha_functions_are_vectorized():
         assert_allclose(M[i], f.M_f_of(float(a)), rtol=1e-15, err_msg=f"M_f({a})")
         assert_allclose(dM[i], f.dM_f_dalpha(float(a)), rtol=1e-15, err_msg=f"dM({a})")
         assert_allclose(cq[i], f.replace(alpha=float(a)).C_q, rtol=1e-13, err_msg=f"C_q({a})")
+
+
+@pytest.mark.parametrize("alpha, alpha_dot, v_c, v_pi", [(40.0, 3.0, 0.12, -0.05),
+                                                         (12.0, -50.0, -0.3, 0.2),
+                                                         (150.0, 400.0, 0.02, 0.09)])
+def test_actuator_power_is_the_rate_of_the_mass_matrix(alpha, alpha_dot, v_c, v_pi):
+    # P = -1/2 alpha' z'^T (dM_f/dalpha) z' with dM_f/dalpha from central differences of
+    # M_f(alpha) itself, not from the closed form under test (difference error ~1e-10)
+    f = active("skyhook")
+    M = lambda a: np.asarray(f.M_f_of(np.array([a])))[0]   # noqa: E731
+    h = 1e-4 * alpha
+    dM = (M(alpha + h) - M(alpha - h)) / (2 * h)
+    v = np.array([v_c, v_pi])
+    assert_allclose(F.actuator_power(f, alpha, alpha_dot, v_c, v_pi),
+                    -0.5 * alpha_dot * v @ dM @ v, rtol=1e-7, err_msg="actuator power")

@@ -827,3 +827,40 @@ def test_entry_transitions_of_test_track_3():
                         err_msg=f"curvature of the entry at {a} m")
         assert_allclose(lay.cant(s), -sign * c * share, rtol=1e-9, atol=1e-12,
                         err_msg=f"cant of the entry at {a} m")
+
+
+def test_band_variance_is_the_integral_of_the_erri_psd():
+    # against adaptive quadrature of the ERRI rational function itself (scipy.integrate.quad,
+    # independent of the log-grid Simpson rule used): converged to 1e-9 at the default n
+    from scipy.integrate import quad
+    for name, lo, hi in [("vertical-high", 3.0, 150.0), ("crosslevel-high", 3.0, 25.0),
+                         ("vertical-low", 0.5, 1000.0)]:
+        want = quad(lambda w: erri_psd(name, w), 2 * np.pi / hi, 2 * np.pi / lo,
+                    epsabs=0, epsrel=1e-12, limit=500)[0]
+        assert_allclose(band_variance(name, lo, hi), want, rtol=1e-9, err_msg=f"{name} {lo}-{hi}")
+
+
+def test_random_profile_grid_check_is_relative_on_a_fine_grid():
+    # uniform means every step equals dx to 1e-6 of dx (plus 1e-9 dx): on a 1 mm grid a
+    # point 5 nm off (5e-6 of dx) is refused, one 0.5 nm off (5e-7) is accepted
+    from ngt_fullcar.track import random_profile
+    x = np.arange(2000) * 1e-3
+    for off, ok in ((5e-9, False), (5e-10, True)):
+        y = x.copy()
+        y[700] += off
+        if ok:
+            assert random_profile(y).shape == (2000,)
+        else:
+            with pytest.raises(ParameterError, match="uniformly spaced"):
+                random_profile(y)
+
+
+def test_raised_cosine_fade():
+    # 1/2 (1 - cos(pi t / T)) on [0, T], 0 before, 1 after; no fade (T <= 0) is 1 everywhere
+    from ngt_fullcar.track import raised_cosine
+    t = np.array([-1.0, 0.0, 0.25, 0.5, 1.0, 2.0])
+    assert_allclose(raised_cosine(t, 1.0), [0, 0, 0.5 - 0.5 * np.cos(np.pi / 4), 0.5, 1, 1],
+                    rtol=0, atol=1e-15, err_msg="raised cosine")
+    for T in (0.0, -1.0):
+        r = raised_cosine(t, T)
+        assert r.shape == t.shape and np.all(r == 1.0), (T, r)
