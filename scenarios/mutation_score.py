@@ -25,6 +25,7 @@ fails. Score = killed / (killed + survived + no tests); timeouts count as killed
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import re
 import shutil
@@ -62,6 +63,8 @@ SETS = {
                "tests/test_fda_variants.py"],
         target=None, stem="mutation_coupling"),
 }
+#: how mutmut marks a module-level function (".x_f") and a method (".xǁClassǁf") in a mutant's name
+MANGLED = r"\.x_|\.xǁ"
 #: functions that run at import time (the presets of Table 5.1 and the quarter cars):
 #: mutmut switches mutants at call time, after they ran, so it cannot test them; their
 #: results are pinned value by value in tests/test_reference_values.py
@@ -188,7 +191,7 @@ def _module(mutant: str, modules: dict[str, str]) -> str:
 def _show(work: Path, mutmut: str, mutant: str) -> str:
     """The mutant's diff: in this process through mutmut's own function (30 ms), else
     ``mutmut show`` (a process per mutant: seconds each, minutes for a whole run)."""
-    module = re.split(r"\.x_|\.x\u01c1", mutant, maxsplit=1)[0]
+    module = re.split(MANGLED, mutant, maxsplit=1)[0]
     path = Path(*module.split(".")).with_suffix(".py")
     here = os.getcwd()
     try:
@@ -218,7 +221,7 @@ def _equivalent(minus: str, plus: str) -> str | None:
 
 def _function(mutant: str) -> str:
     name = mutant.split("__mutmut_")[0]
-    return re.sub(r"\.x_|\.xǁ", ".", name).replace("ǁ", ".")
+    return re.sub(MANGLED, ".", name).replace("ǁ", ".")
 
 
 def _run_mutmut(mutmut: str, work: Path, jobs: int, max_minutes: float | None) -> bool:
@@ -248,7 +251,6 @@ def _run_mutmut(mutmut: str, work: Path, jobs: int, max_minutes: float | None) -
 def _recheck_survivors(work: Path, modules: dict[str, str], keys: list[str] | None) -> int:
     """Copy the current tests into ``work`` and mark every surviving mutant there as not
     tested, so mutmut tests it again against them. Returns how many."""
-    import json
     for dst in (work / "tests", work / "mutants" / "tests"):
         if dst.parent.is_dir():
             shutil.copytree(REPO / "tests", dst, dirs_exist_ok=True,
@@ -262,9 +264,7 @@ def _recheck_survivors(work: Path, modules: dict[str, str], keys: list[str] | No
         for k in again:
             codes[k] = None
         if again:
-            tmp = meta.with_suffix(".tmp")
-            tmp.write_text(json.dumps(data, indent=4))
-            os.replace(tmp, meta)
+            atomic_write_json(meta, data)
             n += len(again)
     return n
 

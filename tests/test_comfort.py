@@ -423,32 +423,26 @@ def _tone(f0, amp, T=20.0, fs=FS):
     return amp * np.sin(2 * np.pi * f0 * t)
 
 
-def _b_v(f):
-    # REFERENCE / the study's section 5.5, typed again: B_v(f) for f in Hz
-    return 0.588 * np.sqrt((1.911 * f ** 2 + (0.25 * f ** 2) ** 2)
-                           / ((1 - 0.277 * f ** 2) ** 2 + (1.563 * f - 0.0368 * f ** 3) ** 2))
-
-
 def test_wz_spectral_of_tones_on_the_band_edges():
     # tones on spectral lines (T = 20 s: lines every 0.05 Hz): a line of amplitude A adds
     # (100 B(f) A)^3 to sum Wz_i^10. The band [0.5, 30] Hz holds both of its edges; a
     # tone just outside each edge adds nothing
     A1, A2, A3 = 0.05, 0.08, 0.02
     x = _tone(0.5, A1) + _tone(30.0, A2) + _tone(0.45, 1.0) + _tone(30.05, 1.0) + 0.3
-    want = ((100 * _b_v(0.5) * A1) ** 3 + (100 * _b_v(30.0) * A2) ** 3) ** 0.1
+    want = ((100 * bv_study(0.5) * A1) ** 3 + (100 * bv_study(30.0) * A2) ** 3) ** 0.1
     assert_allclose(c.wz_spectral(x, FS), want, rtol=1e-9, err_msg="edges in, neighbours out")
     # lateral: B_l = 1.25 B_v
     assert_allclose(c.wz_spectral(x, FS, "lateral"),
-                    ((125 * _b_v(0.5) * A1) ** 3 + (125 * _b_v(30.0) * A2) ** 3) ** 0.1,
+                    ((125 * bv_study(0.5) * A1) ** 3 + (125 * bv_study(30.0) * A2) ** 3) ** 0.1,
                     rtol=1e-9, err_msg="lateral")
     # a band reaching past Nyquist keeps the lines below fs/2 (40 and 60 Hz here) and
     # drops the Nyquist line itself, whose amplitude 2|X|/N is not a sine's (80 Hz: above fs/3)
     y = _tone(40.0, A3) + _tone(80.0, A3) + A3 * np.cos(np.pi * np.arange(x.size))
-    want = ((100 * _b_v(40.0) * A3) ** 3 + (100 * _b_v(80.0) * A3) ** 3) ** 0.1
+    want = ((100 * bv_study(40.0) * A3) ** 3 + (100 * bv_study(80.0) * A3) ** 3) ** 0.1
     assert_allclose(c.wz_spectral(y, FS, band_hz=(0.5, 200.0)), want, rtol=1e-9,
                     err_msg="up to, not including, Nyquist")
     assert_allclose(c.wz_spectral(_tone(0.75, A1), FS, band_hz=(0.7, 0.8)),
-                    (100 * _b_v(0.75) * A1) ** 0.3, rtol=1e-9, err_msg="a band below 1 Hz")
+                    (100 * bv_study(0.75) * A1) ** 0.3, rtol=1e-9, err_msg="a band below 1 Hz")
 
 
 def test_running_and_block_rms_edges():

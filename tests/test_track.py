@@ -10,7 +10,8 @@ from scipy import signal
 from ngt_fullcar.errors import ParameterError
 from ngt_fullcar.parameters import RunSettings, TrackParams, VehicleParams
 from ngt_fullcar.track import (band_variance, build_excitation, erri_psd, german_psd,
-                               layout, rail_irregularities, random_profile, synthesize)
+                               layout, psd_unit, rail_irregularities, random_profile,
+                               synthesize)
 from ngt_fullcar.track import geometry as geo
 
 DX = 0.1
@@ -259,14 +260,18 @@ def test_same_track_for_every_case():
     assert np.array_equal(a.z_left_grid[:n], b.z_left_grid), "speed/duration change the track"
 
 
+def _exc_args(**kw):
+    args = dict(track=TrackParams(), wheel_x=WX, speed=V, duration=10.0, seed=1)
+    args.update(kw)
+    return args
+
+
 @pytest.mark.parametrize("kwargs, name", [
     (dict(speed=0.0), "speed"), (dict(speed=-1.0), "speed"), (dict(duration=0.0), "duration"),
     (dict(seed=-1), "seed"), (dict(wheel_x=[]), "wheel_x")])
 def test_excitation_bad_input_names_parameter(kwargs, name):
-    args = dict(track=TrackParams(), wheel_x=WX, speed=V, duration=10.0, seed=1)
-    args.update(kwargs)
     with pytest.raises(ParameterError, match=name):
-        build_excitation(**args)
+        build_excitation(**_exc_args(**kwargs))
 
 
 def test_track_bad_input_names_parameter(exc):
@@ -420,7 +425,6 @@ def test_rail_inputs_fade_in_blocks_and_rates(start_x):
 
 
 def test_psd_units():
-    from ngt_fullcar.track import psd_unit
     assert psd_unit("vertical-high") == "m^2/(rad/m)"
     assert psd_unit("horizontal-low") == "m^2/(rad/m)"
     assert psd_unit("crosslevel-low") == "rad^2/(rad/m)"
@@ -465,12 +469,6 @@ def test_straight_layout_of_any_length():
 POS = "is not allowed: must be a finite number > 0"
 
 
-def _exc_args(**kw):
-    args = dict(track=TrackParams(), wheel_x=WX, speed=V, duration=10.0, seed=1)
-    args.update(kw)
-    return args
-
-
 @pytest.mark.parametrize("call, message", [
     (lambda: build_excitation(**_exc_args(track="high")), r"track must be a TrackParams"),
     (lambda: build_excitation(**_exc_args(speed=0.0)), rf"speed = 0\.0 {POS}"),
@@ -485,18 +483,16 @@ def _exc_args(**kw):
     (lambda: random_profile([0.0]), r"x must be a 1-D grid of at least 2 positions \[m\]"),
     (lambda: random_profile([0.0, 1.0, 3.0]), r"x must be uniformly spaced and increasing"),
     (lambda: random_profile([0.0, 0.0]), r"x must be uniformly spaced and increasing"),
+    (lambda: psd_unit("pink"), r"psd = 'pink' is not allowed: must be one of "),
+    (lambda: erri_psd("pink", 1.0), r"psd = 'pink' is not allowed: must be one of "),
+    (lambda: band_variance("vertical-low", 0.0, 10.0), rf"lambda_min = 0\.0 {POS}"),
+    (lambda: band_variance("vertical-low", 3.0, 0.0), rf"lambda_max = 0\.0 {POS}"),
 ])
 def test_bad_input_is_the_exact_one_line_message(call, message):
     with pytest.raises(ParameterError) as err:
         call()
     assert re.fullmatch(message + r".*", str(err.value)), str(err.value)
     assert str(err.value).startswith(message.split(" ")[0].replace("\\", "")), str(err.value)
-
-
-def test_psd_unit_names_its_parameter():
-    from ngt_fullcar.track import psd_unit
-    with pytest.raises(ParameterError, match=r"^psd = 'pink' is not allowed: must be one of "):
-        psd_unit("pink")
 
 
 def test_seed_zero_is_a_seed_and_a_bool_is_not():
@@ -749,17 +745,6 @@ def test_random_profile_depends_on_the_spacing_only_and_a_callable_psd_is_a_psd(
     z3, _ = synthesize(500, 0.25, lambda w: 4 * erri_psd("vertical-high", w), 3.0, 150.0,
                        np.random.default_rng(2))
     assert_allclose(z3, 2 * z1, rtol=1e-12, err_msg="4 x the PSD = 2 x the amplitude")
-
-
-@pytest.mark.parametrize("call, message", [
-    (lambda: erri_psd("pink", 1.0), "psd = 'pink' is not allowed: must be one of "),
-    (lambda: band_variance("vertical-low", 0.0, 10.0), f"lambda_min = 0.0 {POS}"),
-    (lambda: band_variance("vertical-low", 3.0, 0.0), f"lambda_max = 0.0 {POS}"),
-])
-def test_psd_messages_are_exact(call, message):
-    with pytest.raises(ParameterError) as err:
-        call()
-    assert str(err.value).startswith(message), str(err.value)
 
 
 def test_spectrum_band_messages_are_exact():
