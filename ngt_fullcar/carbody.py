@@ -35,6 +35,8 @@ coordinates are not coupled in the mass matrix (to first order).
 
 from __future__ import annotations
 
+import copy
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -299,7 +301,16 @@ def carbody_fe(cb: CarbodyParams, v: VehicleParams, extra_points=()) -> CarbodyF
     ``extra_points`` adds stations (x [m]). The retained modes: the first bending mode;
     the second with ``cb.second_bending``; the first torsion mode with ``cb.torsion``; the
     first bending mode comes first, the others follow by frequency.
+
+    The eigen analysis takes ~0.1 s and the optimization asks for the same car bodies
+    hundreds of times, so the last few are kept (parameters are frozen, hence hashable);
+    each call returns its own copy, which the caller may change.
     """
+    return copy.deepcopy(_carbody_fe(cb, v, tuple(float(x) for x in extra_points)))
+
+
+@functools.lru_cache(maxsize=8)
+def _carbody_fe(cb: CarbodyParams, v: VehicleParams, extra_points: tuple) -> CarbodyFE:
     L, m = v.carbody_length, v.m_carbody
     required = [v.bogie_semi_distance, 0.0, L / 2, *floor_points(cb, v), *extra_points]
     x = stations(L, required, cb.element_length)

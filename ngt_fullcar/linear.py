@@ -884,6 +884,24 @@ def frequency_response(sysm: LinearSystem, omega) -> np.ndarray:
 _KIND_POWER = {"displacement": 0, "velocity": 1, "acceleration": 2}
 
 
+def outputs_response(sysm: LinearSystem, omega, outputs: Sequence[str | Output],
+                     kind: str = "displacement", H: np.ndarray | None = None) -> np.ndarray:
+    """Transfer from each input to several outputs at once, (n_omega, n_out, n_in) complex.
+
+    The same as :func:`output_response` per output, as one batched product with the
+    frequency response (``H``: a precomputed :func:`frequency_response`, else computed).
+    """
+    os_ = [sysm.outputs[o] if isinstance(o, str) else o for o in outputs]
+    w = np.atleast_1d(np.asarray(omega, float))
+    H = frequency_response(sysm, w) if H is None else H
+    rows = [o.rows(sysm.n, len(sysm.input_names)) for o in os_]
+    q, u, qd, ud, qdd, udd = (np.array([r[i] for r in rows], float) for i in range(6))
+    jw = 1j * w[:, None, None]
+    y = (q[None] + jw * qd[None] + jw ** 2 * qdd[None]) @ H \
+        + (u[None] + jw * ud[None] + jw ** 2 * udd[None])
+    return y * jw ** _KIND_POWER[kind]
+
+
 def output_response(sysm: LinearSystem, omega, output: str | Output,
                     kind: str = "displacement", H: np.ndarray | None = None) -> np.ndarray:
     """Transfer from each input to one output, (n_omega, n_in) complex.
@@ -891,15 +909,7 @@ def output_response(sysm: LinearSystem, omega, output: str | Output,
     ``kind`` multiplies by (j w)^p: "displacement" p=0, "velocity" 1, "acceleration" 2.
     ``H`` can pass a precomputed :func:`frequency_response`.
     """
-    o = sysm.outputs[output] if isinstance(output, str) else output
-    w = np.atleast_1d(np.asarray(omega, float))
-    H = frequency_response(sysm, w) if H is None else H
-    jw = 1j * w[:, None]
-    q, u, qd, ud, qdd, udd = o.rows(sysm.n, len(sysm.input_names))
-    y = np.einsum("i,kij->kj", q + 0j, H) + jw * np.einsum("i,kij->kj", qd + 0j, H) \
-        + jw ** 2 * np.einsum("i,kij->kj", qdd + 0j, H) \
-        + u[None] + jw * ud[None] + jw ** 2 * udd[None]
-    return y * jw ** _KIND_POWER[kind]
+    return outputs_response(sysm, omega, [output], kind, H)[:, 0, :]
 
 
 def profile_inputs(sysm: LinearSystem, omega, speed: float, excitation: str = "vertical",
@@ -922,19 +932,18 @@ def profile_inputs(sysm: LinearSystem, omega, speed: float, excitation: str = "v
 
 def profile_transfer(sysm: LinearSystem, omega, speed: float, outputs: str | Sequence[str],
                      kind: str = "acceleration", excitation: str = "vertical",
-                     half_gauge: float = 0.75) -> np.ndarray:
+                     half_gauge: float = 0.75, H: np.ndarray | None = None) -> np.ndarray:
     """Transfer from a track profile (vertical [m] or crosslevel [rad]) to outputs.
 
     Includes the wheelbase time delays. Returns (n_omega,) for one output name,
-    (n_omega, n_outputs) for a sequence.
+    (n_omega, n_outputs) for a sequence. ``H``: a precomputed :func:`frequency_response`
+    on ``omega``.
     """
     single = isinstance(outputs, str)
     names = [outputs] if single else list(outputs)
     w = np.atleast_1d(np.asarray(omega, float))
-    H = frequency_response(sysm, w)
     u = profile_inputs(sysm, w, speed, excitation, half_gauge)
-    cols = [np.sum(output_response(sysm, w, nm, kind, H) * u, axis=1) for nm in names]
-    out = np.stack(cols, axis=1)
+    out = np.sum(outputs_response(sysm, w, names, kind, H) * u[:, None, :], axis=2)
     return out[:, 0] if single else out
 
 
@@ -1072,24 +1081,59 @@ def rms_from_psd(H_func, psd_func, speed: float, lambda_min: float, lambda_max: 
     return np.sqrt(var)
 
 
+def band_variances(sysm: LinearSystem, outputs: dict, psds: dict, speed: float,
+                   lambda_min: float, lambda_max: float, n: int = 4000,
+                   half_gauge: float = 0.75, H: np.ndarray | None = None) -> dict:
+    """Variances of outputs of several kinds under independent profile excitations.
+
+    :func:`rms_from_psd` for many outputs at once: one frequency response on its grid
+    (``n`` log-spaced wavenumbers of the band, trapezoidal rule), shared by every output
+    and excitation.
+
+    Parameters
+    ----------
+    outputs : dict name -> kind ("displacement", "velocity", "acceleration")
+    psds : dict excitation ("vertical", "crosslevel") -> one-sided spatial PSD callable
+        (or None: that excitation is left out)
+    H : a precomputed :func:`frequency_response` on that grid (w = speed * Omega)
+
+    Returns
+    -------
+    dict excitation -> (n_out,) variances, in the order of ``outputs``.
+    """
+    Om = np.geomspace(2 * np.pi / lambda_max, 2 * np.pi / lambda_min, n)
+    w = speed * Om
+    H = frequency_response(sysm, w) if H is None else H
+    names = list(outputs)
+    Y = np.empty((len(w), len(names), len(sysm.input_names)), complex)
+    for kind in set(outputs.values()):
+        idx = [i for i, nm in enumerate(names) if outputs[nm] == kind]
+        Y[:, idx, :] = outputs_response(sysm, w, [names[i] for i in idx], kind, H)
+    out = {}
+    for e, psd in psds.items():
+        if psd is None:
+            continue
+        h = np.sum(Y * profile_inputs(sysm, w, speed, e, half_gauge)[:, None, :], axis=2)
+        S = np.asarray(psd(Om), float)
+        out[e] = np.trapezoid(np.abs(h) ** 2 * S[:, None], Om, axis=0)
+    return out
+
+
 def fullcar_floor_rms(sysm: LinearSystem, psd_vertical, psd_crosslevel, speed: float,
                       lambda_min: float, lambda_max: float, n: int = 4000,
                       outputs: Sequence[str] = ("floor_front", "floor_centre", "floor_rear"),
-                      kind: str = "acceleration", half_gauge: float = 0.75) -> dict:
+                      kind: str = "acceleration", half_gauge: float = 0.75,
+                      H: np.ndarray | None = None) -> dict:
     """Frequency-domain rms of floor outputs for vertical + crosslevel irregularities.
 
     Returns {output: {"vertical": rms, "crosslevel": rms, "total": rms}} in m/s^2
-    (for kind="acceleration").
+    (for kind="acceleration"). ``H`` as in :func:`band_variances`.
     """
-    def hv(w):
-        return profile_transfer(sysm, w, speed, list(outputs), kind, "vertical", half_gauge)
-
-    def hc(w):
-        return profile_transfer(sysm, w, speed, list(outputs), kind, "crosslevel", half_gauge)
-
-    rv = rms_from_psd(hv, psd_vertical, speed, lambda_min, lambda_max, n)
-    rc = (rms_from_psd(hc, psd_crosslevel, speed, lambda_min, lambda_max, n)
-          if psd_crosslevel is not None else np.zeros(len(outputs)))
+    var = band_variances(sysm, {nm: kind for nm in outputs},
+                         {"vertical": psd_vertical, "crosslevel": psd_crosslevel}, speed,
+                         lambda_min, lambda_max, n, half_gauge, H)
+    rv = np.sqrt(var["vertical"])
+    rc = np.sqrt(var["crosslevel"]) if "crosslevel" in var else np.zeros(len(outputs))
     return {nm: {"vertical": float(rv[k]), "crosslevel": float(rc[k]),
                  "total": float(math.hypot(rv[k], rc[k]))} for k, nm in enumerate(outputs)}
 
@@ -1115,8 +1159,10 @@ def fullcar_quasi_linear(vehicle: VehicleParams | None, fda: FDAParams, psd_vert
     -------
     dict with ``sigma_rel`` [m], ``sigma_vrel`` [m/s], ``c_fda`` (float, or the
     law's value at 1 rad/s for "harmonic") [N s/m], ``amplitude`` X [m] (harmonic),
-    ``floor`` = :func:`fullcar_floor_rms` result [m/s^2], ``system``. ``rtol`` is the
-    relative tolerance of the fixed point; ``carbody`` as in :func:`full_car`.
+    ``floor`` = :func:`fullcar_floor_rms` result [m/s^2], ``system``,
+    ``frequency_response`` (its :func:`frequency_response` on the grid of ``n``
+    wavenumbers, for :func:`band_variances`). ``rtol`` is the relative tolerance of the
+    fixed point; ``carbody`` as in :func:`full_car`.
     """
     base = full_car(vehicle, track, contact, fda, carbody=carbody)
     rel = [f"fda_rel_{p}" for p in SECONDARY_POINTS]
@@ -1131,15 +1177,15 @@ def fullcar_quasi_linear(vehicle: VehicleParams | None, fda: FDAParams, psd_vert
         # rms_from_psd's integral written out on the same grid)
         s = base.with_c_fda(c)
         H = frequency_response(s, w)
-        out = {}
-        for kind in ("displacement", "velocity"):
-            var = np.zeros(len(rel))
-            for e in S:
-                h = np.stack([np.sum(output_response(s, w, nm, kind, H) * U[e], axis=1)
-                              for nm in rel], axis=1)
-                var += np.trapezoid(np.abs(h) ** 2 * S[e][:, None], Om, axis=0)
-            out[kind] = float(np.sqrt(np.mean(var)))
-        return s, out
+        Y = outputs_response(s, w, rel, "displacement", H)          # (n_w, 4, n_in)
+        var = {"displacement": np.zeros(len(rel)), "velocity": np.zeros(len(rel))}
+        for e in S:
+            h = np.sum(Y * U[e][:, None, :], axis=2)
+            for kind, p in (("displacement", 0), ("velocity", 1)):
+                hk = h * (1j * w[:, None]) ** p
+                var[kind] += np.trapezoid(np.abs(hk) ** 2 * S[e][:, None], Om, axis=0)
+        out = {kind: float(np.sqrt(np.mean(v))) for kind, v in var.items()}
+        return s, out, H
 
     memo: dict = {}
     if law == "harmonic":
@@ -1173,12 +1219,15 @@ def fullcar_quasi_linear(vehicle: VehicleParams | None, fda: FDAParams, psd_vert
         while g(lo) > 0 and lo > 1e-12:
             lo /= 4
         p = scipy.optimize.brentq(g, lo, hi, rtol=rtol)
-    s, st = stats(c_of(p))
-    floor = fullcar_floor_rms(s, psd_vertical, psd_crosslevel, speed, lambda_min, lambda_max, n)
+    c = c_of(p)
+    s, st, H = stats(c)
+    # the floor on the same grid, with the same frequency response
+    floor = fullcar_floor_rms(s, psd_vertical, psd_crosslevel, speed, lambda_min, lambda_max, n,
+                              H=H)
     return {"sigma_rel": st["displacement"], "sigma_vrel": st["velocity"],
             "amplitude": p if law == "harmonic" else math.sqrt(2) * st["displacement"],
-            "c_fda": float(_c_value(c_of(p), 1.0)) if law == "harmonic" else float(c_of(p)),
-            "floor": floor, "system": s}
+            "c_fda": float(_c_value(c, 1.0)) if law == "harmonic" else float(c),
+            "floor": floor, "system": s, "frequency_response": H}
 
 
 # ==========================================================================

@@ -1,12 +1,12 @@
 """Writes results/mutation.md and results/mutation.json: the mutation score of the test
 suite on the modules whose errors the physics tests must catch.
 
-    python scenarios/mutation_score.py [--set core|coupling] [--jobs N] [--keep DIR]
+    python scenarios/mutation_score.py [--set core|model] [--jobs N] [--keep DIR]
                                        [--max-minutes M] [--recheck-survivors]
 
 A long run can be split: ``--keep DIR --max-minutes M`` stops after M minutes and the next
-run with the same DIR goes on; ``--recheck-survivors`` copies the current tests into DIR
-and tests the surviving mutants again (after tests were written for them).
+run with the same DIR goes on; ``--recheck-survivors`` runs the tests added since DIR was
+made against its surviving mutants (after tests were written for them).
 
 mutmut (``[tool.mutmut]`` in pyproject.toml; ``pip install -e ".[mutation]"``) mutates,
 in a scratch copy of the repository, the modules of one set and runs, for each mutant,
@@ -17,14 +17,17 @@ fails. Score = killed / (killed + survived + no tests); timeouts count as killed
 
 * ``core`` (default): fda.py, comfort.py, stats.py, track/ -> ``results/mutation.md``;
   target 90 %.
-* ``coupling``: the Exudyn FDA element (model/fda_native.py) and the FMU coupling
-  (model/fda_fmu_coupling.py) -> ``results/mutation_coupling.md``; each mutant runs
-  Exudyn models, so this set takes hours on 2 cores; no target.
+* ``model``: the linear models (linear.py, the independent reference of the Exudyn
+  models), the Exudyn FDA element (model/fda_native.py) and the FMU coupling
+  (model/fda_fmu_coupling.py) -> ``results/mutation_model.md``; many mutants run Exudyn
+  models, so the whole set takes hours on 2 cores; no target (run it time-boxed with
+  ``--max-minutes``: the score is then that of the mutants tested).
 """
 
 from __future__ import annotations
 
 import argparse
+import ast
 import json
 import os
 import re
@@ -55,13 +58,15 @@ SETS = {
                "tests/test_design.py", "tests/test_linear.py", "tests/test_fda_variants.py",
                "tests/test_model_fda_native.py", "tests/test_parameters.py"],
         target=0.90, stem="mutation"),
-    "coupling": dict(
-        files=["ngt_fullcar/model/fda_native.py", "ngt_fullcar/model/fda_fmu_coupling.py"],
-        modules={"fda element": "ngt_fullcar.model.fda_native",
+    "model": dict(
+        files=["ngt_fullcar/linear.py", "ngt_fullcar/model/fda_native.py",
+               "ngt_fullcar/model/fda_fmu_coupling.py"],
+        modules={"linear": "ngt_fullcar.linear", "fda element": "ngt_fullcar.model.fda_native",
                  "fmu coupling": "ngt_fullcar.model.fda_fmu_coupling"},
-        tests=["tests/test_model_fda_native.py", "tests/test_model_fda_fmu_coupling.py",
-               "tests/test_fda_variants.py"],
-        target=None, stem="mutation_coupling"),
+        tests=["tests/test_linear.py", "tests/test_model_fda_native.py",
+               "tests/test_model_fda_fmu_coupling.py", "tests/test_fda_variants.py",
+               "tests/test_model_fullcar.py"],
+        target=None, stem="mutation_model"),
 }
 #: how mutmut marks a module-level function (".x_f") and a method (".xǁClassǁf") in a mutant's name
 MANGLED = r"\.x_|\.xǁ"
@@ -151,6 +156,15 @@ EQUIVALENT = [
      "differs only for lengths exactly 1e-9 m apart"),
     (r"^duration, seed, semi_width=semi_width\)$", r"^duration, seed, \)$",
      "RailInputs' geometry-only reference (irregularities off) does not depend on semi_width"),
+    (r"plunger_acceleration\(fda, [^,]+, [^,]+, z_c, ", r"plunger_acceleration\(fda, [^,]+, [^,]+, None, ",
+     "plunger_acceleration does not use z_c: the plunger equation sees the car body through "
+     "its velocity and acceleration only (the spring joins the plunger to the bogie)"),
+    (r'solve_ivp\(rhs, .*method="DOP853", .*rtol=rtol, atol=atol\)',
+     r"^(?!.*method=).*solve_ivp\(rhs, .*rtol=rtol, atol=atol\)",
+     "without method solve_ivp takes RK45 at the same tolerances (rtol 1e-11, atol 1e-14): "
+     "the same solution within them, only slower"),
+    (r"0 < self\.orifice_d <= d \* \(1 \+ 1e-12\)", r"0 < self\.orifice_d < d \* \(1 \+ 1e-12\)",
+     "differs only for an orifice exactly 1e-12 wider than the channel"),
     (r"n: int = 20001\) -> float", r"n: int = 20002\) -> float",
      "Simpson's rule on 20001 log-spaced points has converged: 20002 gives the same variance "
      "to 1e-15"),
@@ -232,7 +246,15 @@ def _run_mutmut(mutmut: str, work: Path, jobs: int, max_minutes: float | None) -
     """
     if max_minutes is not None and max_minutes <= 0:   # score what earlier runs tested
         return True
-    proc = subprocess.Popen([mutmut, "run", "--max-children", str(jobs)], cwd=work,
+    # the tests of each mutant run fastest first (scenarios/_mutation/fastest_first.py):
+    # through the environment, so that mutmut's configuration (and with it every verdict
+    # it has cached) stays the same
+    plugin_dir = str(Path(__file__).resolve().parent / "_mutation")
+    env = dict(os.environ,
+               PYTHONPATH=os.pathsep.join(p for p in (plugin_dir, os.environ.get("PYTHONPATH"))
+                                          if p),
+               PYTEST_ADDOPTS=(os.environ.get("PYTEST_ADDOPTS", "") + " -p fastest_first").strip())
+    proc = subprocess.Popen([mutmut, "run", "--max-children", str(jobs)], cwd=work, env=env,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                             start_new_session=True)
     try:
@@ -248,25 +270,119 @@ def _run_mutmut(mutmut: str, work: Path, jobs: int, max_minutes: float | None) -
         return True
 
 
-def _recheck_survivors(work: Path, modules: dict[str, str], keys: list[str] | None) -> int:
-    """Copy the current tests into ``work`` and mark every surviving mutant there as not
-    tested, so mutmut tests it again against them. Returns how many."""
-    for dst in (work / "tests", work / "mutants" / "tests"):
-        if dst.parent.is_dir():
-            shutil.copytree(REPO / "tests", dst, dirs_exist_ok=True,
-                            ignore=shutil.ignore_patterns("__pycache__"))
-    n = 0
-    for meta in (work / "mutants").rglob("*.py.meta"):
+def _module_parts(path: Path) -> tuple[dict[str, str], list[str], Counter]:
+    """A test file as its top-level tests (name -> AST dump), its other statements (AST
+    dumps, in order) and how often each module-level name is bound by them."""
+    tree = ast.parse(path.read_text())
+    tests, rest, bound = {}, [], Counter()
+    for node in tree.body:
+        if isinstance(node, (ast.FunctionDef, ast.ClassDef)) and node.name.startswith(("test_", "Test")):
+            tests[node.name] = ast.dump(node)
+            continue
+        rest.append(ast.dump(node))
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            bound[node.name] += 1
+        elif isinstance(node, (ast.Import, ast.ImportFrom)):
+            bound.update((a.asname or a.name).split(".")[0] for a in node.names)
+        else:
+            bound.update(t.id for t in ast.walk(node)
+                         if isinstance(t, ast.Name) and isinstance(t.ctx, ast.Store))
+    return tests, rest, bound
+
+
+def _added_tests(work: Path, tests: list[str], repo: Path = REPO) -> dict[str, list[str]] | str:
+    """The tests added to each test file of the set since ``work``'s copy was made.
+
+    Returns {file: [test names]} when the files only gained tests (and statements that
+    bind new names), so every verdict of the earlier tests still holds; otherwise the
+    reason why not (a test or a helper changed: only a new mutmut run is sound then).
+    """
+    added = {}
+    for f in tests:
+        old_path, new_path = work / "mutants" / f, repo / f
+        if not old_path.exists():
+            return f"{f} is not in the scratch copy"
+        (old_t, old_r, old_b), (new_t, new_r, new_b) = _module_parts(old_path), _module_parts(new_path)
+        changed = sorted(n for n in old_t if new_t.get(n) != old_t[n])
+        if changed:
+            return f"{f}: test {changed[0]} changed or was removed"
+        it = iter(new_r)
+        if not all(any(x == y for y in it) for x in old_r):   # the old statements, in order
+            return f"{f}: a statement other than a test changed or was removed"
+        rebound = sorted(n for n in old_b if new_b[n] != old_b[n])
+        if rebound:
+            return f"{f}: {rebound[0]} is bound again"
+        added[f] = sorted(set(new_t) - set(old_t))
+    return added
+
+
+def _recheck_survivors(work: Path, modules: dict[str, str], keys: list[str] | None,
+                       tests: list[str], mutmut: str) -> tuple[int, int, list, list] | str:
+    """Test the surviving mutants in ``work`` against the tests added since its copy.
+
+    mutmut resets every verdict of the functions that an edited test file covers (a
+    weaker test could un-kill a mutant), which for the FDA means rerunning most of the
+    set. When the test files only gained tests, the earlier verdicts still hold, and a
+    survivor (which passed every earlier covering test) is killed exactly when one of
+    the added tests fails on it: so the added tests run against each survivor, as mutmut
+    runs tests (``MUTANT_UNDER_TEST``, ``-x``), from a copy of the current tests in
+    ``work/recheck``, and a kill is recorded in mutmut's results. An added test that
+    fails without a mutant is left out. Returns (survivors tried, killed, names killed,
+    tests used), or the reason why only a mutmut rerun is sound.
+    """
+    added = _added_tests(work, tests)
+    if isinstance(added, str):
+        return added
+    dst = work / "recheck" / "tests"
+    if dst.exists():
+        shutil.rmtree(dst)
+    shutil.copytree(REPO / "tests", dst, ignore=shutil.ignore_patterns("__pycache__"))
+    ids = [str(dst / Path(f).name) + "::" + t for f, names in added.items() for t in names]
+    tried, killed, names = 0, 0, []
+    # as mutmut's clean run: each added test must pass on the scratch copy's unmutated
+    # code (it may need code newer than the copy); a test that fails there would "kill"
+    # every mutant, so it is left out and named
+    ok, dropped = [], []
+    for i in ids:
+        r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
+                            "-p", "no:randomly", i], cwd=work / "mutants",
+                           env=dict(os.environ, MUTANT_UNDER_TEST=""), capture_output=True)
+        (ok if r.returncode == 0 else dropped).append(i)
+    for i in dropped:
+        print(f"mutation_score: left out of the recheck (fails without a mutant, e.g. it "
+              f"needs code newer than the scratch copy): {i.split('/')[-1]}", file=sys.stderr)
+    ids = ok
+    if not ids:
+        return tried, killed, names, ids
+    for meta in sorted((work / "mutants").rglob("*.py.meta")):
         data = json.loads(meta.read_text())
         codes = data.get("exit_code_by_key", {})
-        again = [k for k, v in codes.items()
-                 if v == 0 and (keys is None or _module(k, modules) in keys)]
-        for k in again:
-            codes[k] = None
-        if again:
+        dirty = False
+        for k, v in sorted(codes.items()):
+            if v != 0 or (keys is not None and _module(k, modules) not in keys):
+                continue
+            if any(_function(k).startswith(x) for x in IMPORT_TIME):
+                continue
+            if _equivalent(*_diff(work, mutmut, k)):
+                continue
+            tried += 1
+            env = dict(os.environ, MUTANT_UNDER_TEST=k)
+            try:
+                r = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q",
+                                    "-p", "no:cacheprovider", "-p", "no:randomly", *ids],
+                                   cwd=work / "mutants", env=env, capture_output=True,
+                                   timeout=1800)
+                code = r.returncode
+            except subprocess.TimeoutExpired:
+                code = 1        # as mutmut: a timeout counts as killed
+            if code == 1:
+                codes[k] = 1
+                killed += 1
+                names.append(k)
+                dirty = True
+        if dirty:
             atomic_write_json(meta, data)
-            n += len(again)
-    return n
+    return tried, killed, names, [i.split("/")[-1] for i in ids]
 
 
 def main(argv=None) -> int:
@@ -281,8 +397,9 @@ def main(argv=None) -> int:
     ap.add_argument("--keep", default=None, metavar="DIR", help="work in DIR and keep it")
     ap.add_argument("--recheck-survivors", nargs="?", const="all", default=None,
                     metavar="MODULES",
-                    help="with --keep: copy the current tests into DIR and test its "
-                         "surviving mutants again (all, or a comma list such as comfort,track)")
+                    help="with --keep: run the tests added since DIR was made against its "
+                         "surviving mutants (all, or a comma list such as comfort,track); "
+                         "refused if an earlier test changed")
     ap.add_argument("--out", default=str(REPO / "results"), metavar="DIR")
     args = ap.parse_args(argv)
     chosen = SETS[args.set]
@@ -296,6 +413,7 @@ def main(argv=None) -> int:
         print(f"mutation_score: mutmut not found at {mutmut}: install it with "
               "pip install -e '.[mutation]' (mutmut >= 3.3, < 4)", file=sys.stderr)
         return 2
+    rechecked = None
     if args.recheck_survivors:
         keys = None if args.recheck_survivors == "all" else args.recheck_survivors.split(",")
         unknown = sorted(set(keys or ()) - set(modules))
@@ -303,8 +421,14 @@ def main(argv=None) -> int:
             print(f"mutation_score: --recheck-survivors {','.join(unknown)} is not allowed: "
                   f"must be all or a comma list of {', '.join(modules)}", file=sys.stderr)
             return 2
-        n = _recheck_survivors(work, modules, keys)
-        print(f"mutation_score: {n} surviving mutants to test again")
+        rc = _recheck_survivors(work, modules, keys, tests, mutmut)
+        if isinstance(rc, str):
+            print(f"mutation_score: --recheck-survivors is not allowed here: {rc}; start a new "
+                  "scratch folder (mutmut must then test every mutant again)", file=sys.stderr)
+            return 2
+        rechecked = {"survivors_tried": rc[0], "killed": rc[1], "mutants": rc[2], "tests": rc[3]}
+        print(f"mutation_score: {rc[1]} of {rc[0]} surviving mutants killed by the tests added "
+              "since the scratch copy")
     t0 = time.time()
     stopped = _run_mutmut(mutmut, work, args.jobs, args.max_minutes)
     wall = time.time() - t0
@@ -376,7 +500,12 @@ def main(argv=None) -> int:
          + (f" (stopped by --max-minutes {args.max_minutes:g}: the mutants not tested yet "
             "are counted in their own column and left out of the score, which is then the "
             "score of a sample in mutmut's order, function by function, not of the module)"
-            if stopped else "") + ".", ""]
+            if stopped else "") + "."
+         + (f" {rechecked['killed']} of the {rechecked['survivors_tried']} non-equivalent "
+            "mutants that survived mutmut's run were killed by the "
+            f"{len(rechecked['tests'])} tests added after it (`--recheck-survivors`: the "
+            "added tests that pass on the unmutated copy run against each survivor; the "
+            "earlier tests are unchanged, so their verdicts stand)." if rechecked else ""), ""]
     L += md_.table(["module", "killed", "survived", "no tests", "equivalent", "import time",
                     "not tested", "score", "target met"], rows)
     L += ["", "Equivalent-mutant patterns:", ""] + [f"* `{a}` -> `{b}`: {why}" for a, b, why in EQUIVALENT]
@@ -395,7 +524,8 @@ def main(argv=None) -> int:
     stem = chosen["stem"]
     atomic_write_json(out / f"{stem}.json", {"meta": {"command": cmd.strip(), "mutmut": version,
                                                        "tests": tests, "wall_s": wall,
-                                                       "stopped_by_time_box": stopped},
+                                                       "stopped_by_time_box": stopped,
+                                                       "rechecked": rechecked},
                                               "modules": data,
                                               "survivors": {f: v for f, v in top},
                                               "details": details})

@@ -120,6 +120,20 @@ def test_energy_change_equals_actuator_work(moving):
         assert_allclose(E, E[0], rtol=1e-9, err_msg="energy conserved at fixed alpha")
 
 
+
+def test_sampled_actuator_power_sums_to_the_actuator_work():
+    # the reference's P_act samples (alpha' of each interval) sum to the work that its
+    # ODE integrates, to the O(h) of sampling at the interval's start (measured 3 % of
+    # the largest work); the undamped plunger of the energy test, alpha moving 20-180
+    f = Undamped(**active("external").to_dict())
+    t = np.arange(0.0, 2.0, 1e-3)
+    r = F.reference_response(f, rest, t, z_pi0=0.003,
+                             alpha_ext=lambda t: 100.0 + 80 * math.sin(2 * math.pi * 1.3 * t))
+    w = np.concatenate([[0.0], np.cumsum(r["p_act"][:-1]) * 1e-3])
+    assert abs(r["work_act"][-1]) > 1e-3 and np.abs(r["p_act"]).max() > 0
+    assert_allclose(w, r["work_act"], rtol=0, atol=0.06 * np.abs(r["work_act"]).max(),
+                    err_msg="sampled actuator power against its work")
+
 def test_controller_laws():
     f = active("skyhook")
     st = ControllerState.start(f, 4)
@@ -135,6 +149,45 @@ def test_controller_laws():
     # (X is floored at 1e-12 m, 5e-10 of x0)
     assert_allclose(F.alpha_command(g, st, 0, 0), g.alpha * np.array([1.0, 1.5, 0.5]), rtol=1e-9)
 
+
+
+def test_skyhook_at_zero_velocity_and_external_without_command():
+    # v_c v_rel = 0: the damper force does not oppose the car's velocity (it is zero, or
+    # the car is at rest), so the law's "else" holds: alpha_min (no division, no <=)
+    f = active("skyhook")
+    st = ControllerState.start(f, 3)
+    cmd = F.alpha_command(f, st, np.array([-1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]))
+    assert_allclose(cmd, f.alpha_min, rtol=0, err_msg="skyhook at v_c v_rel = 0")
+    # one FDA unless told: the state of ControllerState.start has one entry
+    assert ControllerState.start(f).alpha.shape == (1,)
+    assert ControllerState.start(f).mean_square.shape == (1,)
+    # the external controller needs its command: this exact line
+    with pytest.raises(ParameterError) as err:
+        F.alpha_command(active("external"), st, 0.0, 0.0)
+    assert str(err.value) == ("controller = 'external' needs alpha_cmd (the FMU input "
+                              "alpha_cmd_in)")
+    # an external command outside [alpha_min, alpha_max] is clipped at both ends
+    fe = active("external")
+    assert_allclose(F.alpha_command(fe, st, 0.0, 0.0, alpha_ext=np.array([1.0, 1e9, 50.0])),
+                    [fe.alpha_min, fe.alpha_max, 50.0], rtol=0, err_msg="command clip")
+
+
+def test_outputs_with_a_resting_cross_section_are_the_fixed_fdas():
+    # alpha given without alpha' (the default: at rest) is the FDA with that alpha fixed:
+    # the same plunger acceleration, car-body force and no actuator power; per element
+    # of arrays (three states at once)
+    f = CASE5
+    z_pi, v_pi = np.array([0.01, -0.02, 0.0]), np.array([0.3, -0.1, 0.05])
+    z_c, v_c, a_c, z_b = np.array([0.0, 0.01, -0.01]), np.array([0.1, 0.2, -0.3]), \
+        np.array([1.0, -2.0, 0.5]), np.array([-0.005, 0.0, 0.002])
+    fixed = F.outputs(f, z_pi, v_pi, z_c, v_c, a_c, z_b)
+    resting = F.outputs(f, z_pi, v_pi, z_c, v_c, a_c, z_b, alpha=np.full(3, f.alpha))
+    for key in ("a_pi", "force_car", "force_bogie", "dp"):
+        assert_allclose(resting[key], fixed[key], rtol=1e-12, err_msg=key)
+    assert_allclose(F.plunger_acceleration(f, z_pi, v_pi, z_c, v_c, a_c, z_b, alpha=f.alpha),
+                    fixed["a_pi"], rtol=1e-12, err_msg="plunger acceleration, alpha at rest")
+    for out in (fixed, resting):
+        assert np.shape(out["p_act"]) == (3,) and np.all(out["p_act"] == 0.0), out["p_act"]
 
 def test_actuator_first_order_lag_and_rate_limit():
     # a step of the command from 100 to 120: the discrete lag gives
@@ -159,6 +212,163 @@ def test_actuator_first_order_lag_and_rate_limit():
         F.controller_step(f2, st2, 0.0, 0.0, 0.0, h, alpha_ext=1e9)   # clipped to alpha_max
     assert f2.alpha_max - 1e-9 < st2.alpha[0] <= f2.alpha_max
 
+
+
+def test_a_fast_actuator_overshoots_and_alpha_is_held_at_its_limits():
+    # 2 pi f_a h = 1.5: the explicit step a0 + h 2 pi f_a (cmd - a0) passes the command
+    # by half the distance, so a command at a limit would carry alpha 50 % of the way
+    # beyond it; the clip holds alpha exactly at alpha_max (alpha_min), and alpha' is the
+    # rate of the clipped step
+    h = 1e-3
+    f = active("external", actuator_hz=1.5 / (2 * math.pi * h), alpha_rate=1e9)
+    for cmd, limit in ((f.alpha_max, f.alpha_max), (f.alpha_min, f.alpha_min)):
+        st = ControllerState.start(f)
+        a0, rate, _ = F.controller_step(f, st, 0.0, 0.0, 0.0, h, alpha_ext=cmd)
+        assert st.alpha[0] == limit, (cmd, st.alpha)
+        assert_allclose(rate, (limit - a0) / h, rtol=1e-12, err_msg="rate of the clipped step")
+        assert abs(a0[0] + 1.5 * (cmd - a0[0]) - limit) > 1.0   # the overshoot was real
+
+
+def test_estimator_step_is_h_over_tau():
+    # one step of the running mean square from 0 with s_rel = 2 mm: (h / tau) s^2
+    # (tau = 0.25 s, so h tau and h / tau differ by 16x)
+    f = active("adaptive", adaptive_tau=0.25)
+    st = ControllerState.start(f, 2)
+    st.mean_square[:] = [0.0, 1e-6]
+    F.controller_step(f, st, 0.0, 0.0, np.array([0.002, 0.0]), 1e-3)
+    assert_allclose(st.mean_square, [1e-3 / 0.25 * 0.002 ** 2, 1e-6 * (1 - 1e-3 / 0.25)],
+                    rtol=1e-12, err_msg="estimator step")
+
+
+@pytest.mark.filterwarnings("ignore:divide by zero:RuntimeWarning")  # scipy's step-size guess
+def test_reference_response_failures_are_named():
+    # a car-body acceleration that turns NaN makes the integration fail (no step size
+    # meets the tolerance): the reference says so instead of returning NaN, in the fixed
+    # and in the active branch; an unknown alpha hold is one line naming it
+    bad = lambda t: (0.0, 0.0, np.nan if t > 0.1 else 0.0, 0.0, 0.0)  # noqa: E731
+    t = np.linspace(0.0, 0.6, 7)
+    for f in (CASE5, active("adaptive")):
+        with pytest.raises(RuntimeError) as err:
+            F.reference_response(f, bad, t)
+        assert str(err.value).startswith("reference integration failed: Required step size"), \
+            str(err.value)
+    with pytest.raises(ParameterError) as err:
+        F.reference_response(active("adaptive"), lambda t: (0.0,) * 5, t, alpha_hold="mid")
+    assert str(err.value) == "alpha_hold = 'mid' is not allowed: must be one of linear, end"
+
+
+def test_active_reference_is_time_invariant_and_keeps_its_tolerance_on_coarse_grids():
+    # the plunger and its controller do not know the clock: started at t0 = 0.3 s on
+    # the shifted motion, the adaptive FDA gives the same alpha and forces as from 0
+    # (the controller's period is the grid spacing, not an absolute time)
+    motion = F.harmonic_motion(0.004, 0.008, 1.7, 0.4)
+    f = active("adaptive", adaptive_tau=0.05)
+    t = np.linspace(0.0, 0.3, 301)
+    r0 = F.reference_response(f, motion, t)
+    r1 = F.reference_response(f, lambda tt: motion(tt - 0.3), t + 0.3)
+    assert np.ptp(r0["alpha"]) > 1.0        # the controller moved alpha
+    for k in ("alpha", "z_pi", "force_car"):
+        assert_allclose(r1[k], r0[k], rtol=0, atol=1e-9 * np.abs(r0[k]).max(), err_msg=k)
+    assert_allclose(r1["t"], t + 0.3, rtol=1e-15, err_msg="the output times")
+    # the active branch integrates each interval at the given tolerance: on a coarse
+    # grid (0.05 s) the passive-controller active FDA still equals the plain one to
+    # 1e-8 of the peak (measured 1.6e-11; at solve_ivp's default rtol 1e-3, 1.8e-4)
+    tc = np.linspace(0.0, 2.0, 41)
+    ra = F.reference_response(active("passive"), motion, tc)
+    rb = F.reference_response(CASE5, motion, tc)
+    for k in ("z_pi", "force_car", "force_bogie"):
+        assert_allclose(ra[k], rb[k], rtol=0, atol=1e-8 * np.abs(rb[k]).max(), err_msg=k)
+    # the active reference needs a uniform grid: this exact line
+    with pytest.raises(ValueError) as err:
+        F.reference_response(f, motion, np.array([0.0, 0.001, 0.003]))
+    assert str(err.value) == "the active variant's reference needs uniformly spaced t_eval"
+
+
+def test_atan_sign_and_the_alpha_bound():
+    # the atan smoothing (2/pi) atan(atf v) against values of atan: 1/2 at atf v = 1
+    # (atan 1 = pi/4), odd, 1 - 2/(pi x) + O(x^-3) far out (x = atf v = 1e4)
+    f = CASE5.replace(sign_mode="atan", atf=200.0)
+    v = np.array([1 / 200.0, -1 / 200.0, 50.0, 0.0])
+    assert_allclose(f.sign_factor(v), [0.5, -0.5, 1 - 2 / (np.pi * 1e4), 0.0], rtol=1e-12,
+                    atol=1e-15, err_msg="atan sign")
+    assert_allclose(f.damping_force(v[:1]), f.C_q * v[0] ** 2 * 0.5, rtol=1e-12)
+    # alpha must exceed 1 (a wide section wider than the narrow one), any alpha above is
+    # allowed: 1.5 builds, 1.0 is refused with this exact line
+    assert CASE5.replace(alpha=1.5).alpha == 1.5
+    with pytest.raises(ParameterError) as err:
+        CASE5.replace(alpha=1.0)
+    assert str(err.value) == ("alpha = 1.0 is not allowed: must be a finite number > 1 (area "
+                              "ratio A/a of wide to narrow section)")
+
+
+#: every check of FDAParams.validate: the change, and the one line it must give
+VALIDATE_MESSAGES = [
+    (dict(R=0.0), "R = 0.0 is not allowed: must be a finite number > 0"),
+    (dict(stroke=-1.0), "stroke = -1.0 is not allowed: must be a finite number > 0"),
+    (dict(beta=0.0), "beta = 0.0 is not allowed: must be a finite number > 0"),
+    (dict(rho=0.0), "rho = 0.0 is not allowed: must be a finite number > 0"),
+    (dict(k_pi=-5.0), "k_pi = -5.0 is not allowed: must be a finite number > 0"),
+    (dict(atf=0.0), "atf = 0.0 is not allowed: must be a finite number > 0"),
+    (dict(actuator_hz=0.0), "actuator_hz = 0.0 is not allowed: must be a finite number > 0"),
+    (dict(alpha_rate=0.0), "alpha_rate = 0.0 is not allowed: must be a finite number > 0"),
+    (dict(adaptive_tau=0.0), "adaptive_tau = 0.0 is not allowed: must be a finite number > 0"),
+    (dict(adaptive_x0=0.0), "adaptive_x0 = 0.0 is not allowed: must be a finite number > 0"),
+    (dict(m_pi=-0.1), "m_pi = -0.1 is not allowed: must be a finite number >= 0"),
+    (dict(sign_mode="sgn"), "sign_mode = 'sgn' is not allowed: must be one of exact, atan"),
+    (dict(variant="hydraulic"),
+     "variant = 'hydraulic' is not allowed: must be one of passive, orifice, active"),
+    (dict(variant="active", controller="pid"),
+     "controller = 'pid' is not allowed: must be one of passive, skyhook, adaptive, external"),
+    (dict(adaptive_gain=5.0), "adaptive_gain = 5.0 is not allowed: must be in [-4, 4]"),
+    (dict(adaptive_gain=-4.5), "adaptive_gain = -4.5 is not allowed: must be in [-4, 4]"),
+    (dict(alpha_min=200.0, alpha_max=150.0),
+     "alpha_min = 200.0, alpha_max = 150.0 are not allowed: must be 1 < alpha_min <= alpha_max"),
+    (dict(variant="active", alpha=5.0), "alpha = 5.0 is not allowed for the active variant: "
+     "must be in [alpha_min, alpha_max] = [10.0, 200.0]"),
+    (dict(controller="skyhook"), "controller = 'skyhook' is not allowed for variant 'passive': "
+     "controllers need variant = 'active'"),
+    (dict(c_d=0.0), "c_d = 0.0 is not allowed: must be in (0, 1]"),
+    (dict(c_d=1.01), "c_d = 1.01 is not allowed: must be in (0, 1]"),
+    (dict(orifice_t=-1.0), "orifice_t = -1.0 is not allowed: must be a finite number >= 0"),
+    (dict(variant="orifice", orifice_d=1.0), "orifice_d = 1.0 is not allowed: must be in "
+     "(0, 0.0142] m (the channel diameter, 2 sqrt(a/pi))"),
+    (dict(variant="orifice", orifice_t=10.0, orifice_d=0.005),
+     "orifice_t = 10.0 is not allowed: must be < the channel length l = 0.29918 m"),
+]
+
+
+@pytest.mark.parametrize("changes, message", VALIDATE_MESSAGES)
+def test_every_fda_check_is_one_exact_line(changes, message):
+    # the exact line, so a check that names the wrong parameter or range fails
+    with pytest.raises(ParameterError) as err:
+        CASE5.replace(**changes)
+    assert str(err.value) == message
+
+
+def test_an_orifice_as_long_as_the_channel_and_an_unknown_preset_are_refused():
+    # the orifice plate must be shorter than the channel: orifice_t = l exactly is out
+    ln = CASE5.l
+    with pytest.raises(ParameterError) as err:
+        CASE5.replace(variant="orifice", orifice_d=0.005, orifice_t=ln)
+    assert str(err.value) == (f"orifice_t = {ln!r} is not allowed: must be < the channel "
+                              f"length l = {ln:.6g} m")
+    with pytest.raises(ParameterError) as err:
+        preset("case9")
+    assert str(err.value).startswith("fda preset = 'case9' is not allowed: must be one of "
+                                     "case1, case2, case3, case4, case5"), str(err.value)
+
+
+def test_fda_checks_accept_their_bounds():
+    # the edges of each range are allowed: gain +-4, alpha_min = alpha_max, an alpha_min
+    # just above 1, c_d = 1, an orifice as wide as the channel, m_pi = 0, orifice_t = 0
+    d = CASE5.channel_diameter
+    for changes in (dict(adaptive_gain=4.0), dict(adaptive_gain=-4.0), dict(c_d=1.0),
+                    dict(alpha_min=100.0, alpha_max=100.0), dict(alpha_min=1.5, alpha_max=150.0),
+                    dict(m_pi=0.0), dict(orifice_t=0.0),
+                    dict(variant="active", alpha=10.0), dict(variant="active", alpha=200.0),
+                    dict(variant="orifice", orifice_d=d)):
+        f = CASE5.replace(**changes)
+        assert all(getattr(f, k) == v for k, v in changes.items()), changes
 
 def test_estimator_running_mean_square():
     # a sine stroke of amplitude 3 mm: the mean square converges to X^2 / 2 (tau = 1 s;

@@ -524,3 +524,35 @@ def test_energy_shares_two_mass_closed_form():
     # a complex scaling of a mode does not change its shares
     _, share_c = L.energy_shares(s, phi * (0.3 - 2j))
     assert_allclose(share_c, want, rtol=1e-12, err_msg="shares of a complex-scaled mode")
+
+
+def test_batched_outputs_and_band_variances_against_one_frequency_at_a_time(car):
+    # reference: the dynamic stiffness solved at each frequency on its own,
+    # (K + j w C - w^2 M) q = (B_u + j w B_v - w^2 B_a) u, and each output formed from
+    # its rows; then the band variance by the trapezoidal rule of rms_from_psd's grid.
+    # The batched path (one stacked solve, one product for all outputs) must give the
+    # same numbers to round-off (1e-10: solves of a 10^9-conditioned dynamic stiffness)
+    speed, lmin, lmax, n = 440 / 3.6, 3.0, 150.0, 60
+    names = {"floor_centre": "acceleration", "floor_front": "acceleration",
+             "contact_force_L1": "displacement", "secondary_FL": "velocity"}
+    p_of = {"displacement": 0, "velocity": 1, "acceleration": 2}
+    Om = np.geomspace(2 * np.pi / lmax, 2 * np.pi / lmin, n)
+    w = speed * Om
+    ref = np.zeros((n, len(names)), complex)
+    u = np.exp(1j * w[:, None] * car.input_x[None] / speed)     # vertical profile
+    for k, wk in enumerate(w):
+        jw = 1j * wk
+        Z = car.K + jw * car.damping(wk) - wk ** 2 * car.M
+        q = np.linalg.solve(Z, (car.B_u + jw * car.B_v - wk ** 2 * car.B_a) @ u[k])
+        for i, (nm, kind) in enumerate(names.items()):
+            o = car.outputs[nm]
+            qr, ur, qdr, udr, qddr, uddr = o.rows(car.n, len(car.input_names))
+            y = (qr + jw * qdr - wk ** 2 * qddr) @ q + (ur + jw * udr - wk ** 2 * uddr) @ u[k]
+            ref[k, i] = y * jw ** p_of[kind]
+    got = np.sum(L.outputs_response(car, w, list(names)[:2], "acceleration")
+                 * u[:, None, :], axis=2)
+    assert_allclose(got, ref[:, :2], rtol=1e-10, err_msg="batched transfer, floor")
+    var = L.band_variances(car, names, {"vertical": erri_vertical_high}, speed, lmin, lmax, n)
+    S = erri_vertical_high(Om)
+    want = [np.trapezoid(np.abs(ref[:, i]) ** 2 * S, Om) for i in range(len(names))]
+    assert_allclose(var["vertical"], want, rtol=1e-10, err_msg="band variances by output kind")

@@ -247,3 +247,20 @@ def test_carbody_params_round_trip():
     p = params(ALL_MODES)
     assert ModelParams.from_dict(p.to_dict()) == p
     assert p.carbody.flexible and not ModelParams().carbody.flexible
+
+
+def test_kept_car_bodies_are_copies_and_follow_their_parameters():
+    # carbody_fe keeps the last eigen analyses: a caller that changes its car body must
+    # not change the next caller's, and other parameters must give another car body
+    # (first bending 8 Hz against 10 Hz: the ratio of the analytic beam's, EI ~ f^2)
+    v = VehicleParams()
+    a = carbody_fe(CarbodyParams(model="flexible", bending_hz=10.0), v)
+    f10 = a.modes[0].omega / (2 * np.pi)
+    a.modes.clear()
+    a.mass[:] = 0.0
+    b = carbody_fe(CarbodyParams(model="flexible", bending_hz=10.0), v)
+    assert b is not a and len(b.modes) == 1 and np.all(b.mass > 0)
+    assert_allclose(b.modes[0].omega / (2 * np.pi), f10, rtol=1e-14, err_msg="kept car body")
+    c = carbody_fe(CarbodyParams(model="flexible", bending_hz=8.0), v)
+    assert_allclose(c.modes[0].omega / b.modes[0].omega, 0.8, rtol=2e-3,
+                    err_msg="another first bending frequency, another car body")

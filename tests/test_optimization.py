@@ -157,3 +157,21 @@ def test_quick_optimization_end_to_end(tmp_path):
     # the long band: time domain and quasi-linear agree for case 1 within the 2-point flag
     c1 = next(e for e in v["table51"] if e["label"] == "case1")
     assert "3-150m@440" not in c1["flag_quasi_linear_vs_time_domain"]
+
+
+def test_verification_duration_reaches_the_runs_and_bad_ones_are_one_line(tmp_path):
+    # the time-domain runs take verify_duration_s (from TOML [search] too); the search's
+    # checkpoint does not depend on it (the verification is not part of the search)
+    f = tmp_path / "o.toml"
+    f.write_text("[search]\nverify_duration_s = 45.5\n")
+    cfg = O.config_from_toml(f)
+    p = O._scenario_params(cfg, cfg.scenarios[0], 3)
+    assert (p.run.duration, p.run.seed) == (45.5, 3)
+    assert O.OptimizationConfig().verify_duration_s == 100.0   # as the study's runs
+    assert O.fingerprint(cfg) == O.fingerprint(O.OptimizationConfig())
+    for bad in (5.0, float("nan"), "60", True, 2000.0):
+        with pytest.raises(ParameterError) as err:
+            O.OptimizationConfig(verify_duration_s=bad)
+        msg = str(err.value)
+        assert msg.startswith(f"verify_duration_s = {bad!r} is not allowed: must be a number in "
+                              "[10, 1000] s") and "\n" not in msg, msg

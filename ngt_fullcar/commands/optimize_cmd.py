@@ -20,7 +20,7 @@ rms, the worst floor point and the dynamic wheel force, each as a ratio to the
 conventional car; constraints:
 3 sigma stroke within S/2 and 3 sigma plunger force below 25 kN. Then 8 designs along the
 Pareto front, the best robust one and the five Table 5.1 designs run in the nonlinear
-time domain (10 seeds per scenario, common random numbers, 95 % intervals).
+time domain (10 seeds of 100 s per scenario, common random numbers, 95 % intervals).
 
 Bounds (defaults: alpha 10-200, R 0.03-0.075 m, S 0.2-0.73 m, beta 0.2-2, k_pi 5-600 kN/m,
 m_pi 0.1-2 kg) and settings come from --config FILE.toml:
@@ -29,6 +29,7 @@ m_pi 0.1-2 kg) and settings come from --config FILE.toml:
   [constraints]  stroke_sigmas = 3   plunger_force_max_N = 25e3
   [robust]       robust = "worst"    (or "mean_k_sd" with k = 1)
   [search]       pop_size = 32  n_gen = 20  n_freq = 200  n_verify = 8  verify_seeds = 10
+                 verify_duration_s = 100  (simulated time of each time-domain run)
 
 Writes OUT/optimization/optimization.md, pareto.csv, pareto.png, verified.json. An
 interrupted search resumes from its checkpoint in the cache folder (one per generation,
@@ -64,7 +65,8 @@ def main(args) -> int:
             cfg = O.OptimizationConfig(**{**cfg.__dict__, "scenarios": q.scenarios,
                                           "pop_size": q.pop_size, "n_gen": q.n_gen,
                                           "n_freq": q.n_freq, "n_verify": q.n_verify,
-                                          "verify_seeds": q.verify_seeds, "params": q.params})
+                                          "verify_seeds": q.verify_seeds,
+                                          "verify_duration_s": q.verify_duration_s})
     else:
         cfg = O.quick_config(command=cmd) if args.quick else O.OptimizationConfig(command=cmd)
     check_writable(out / "optimization", "--out")

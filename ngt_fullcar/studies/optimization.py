@@ -124,7 +124,12 @@ class OptimizationConfig:
     n_freq : frequency points of the quasi-linear model
     n_verify : designs verified along the front (plus the best robust one)
     verify_seeds : seeds per scenario in the time domain
-    params : ModelParams of the time-domain runs (band and speed per scenario)
+    verify_duration_s : simulated time of each time-domain run [s]; 100 s as the study's
+        Table 5.2 runs (Test Track 3 at 440 km/h takes 100 s). Shorter runs cover only
+        the start of Test Track 3, whose design geometry moves the nonlinear FDA: 60 s
+        runs gave reductions about 1 point smaller in 3-25 m (docs/optimization.md)
+    params : ModelParams of the time-domain runs (band and speed per scenario; the
+        duration is verify_duration_s)
     """
 
     bounds: dict = field(default_factory=lambda: dict(DEFAULT_BOUNDS))
@@ -139,6 +144,7 @@ class OptimizationConfig:
     n_freq: int = 200
     n_verify: int = 8
     verify_seeds: int = 10
+    verify_duration_s: float = 100.0
     params: ModelParams = field(default_factory=ModelParams)
     command: str = "ngt-fullcar optimize"
 
@@ -156,6 +162,12 @@ class OptimizationConfig:
                             ("verify_seeds", self.verify_seeds, 2)):
             if not isinstance(v, int) or isinstance(v, bool) or v < lo:
                 raise ParameterError(f"{name} = {v!r} is not allowed: must be an integer >= {lo}")
+        v = self.verify_duration_s
+        if not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+                and 10.0 <= v <= 1000.0):
+            raise ParameterError(f"verify_duration_s = {v!r} is not allowed: must be a number "
+                                 "in [10, 1000] s (the evaluated last 90 % of a run must hold "
+                                 "comfort blocks of 5 s)")
         if not self.scenarios:
             raise ParameterError("scenarios must not be empty")
         for s in self.scenarios:
@@ -227,7 +239,7 @@ def config_from_toml(path, **overrides) -> OptimizationConfig:
     for table, keys in (("constraints", ("stroke_sigmas", "plunger_force_max_N")),
                         ("robust", ("robust", "k")),
                         ("search", ("pop_size", "n_gen", "seed", "n_freq", "n_verify",
-                                    "verify_seeds"))):
+                                    "verify_seeds", "verify_duration_s"))):
         for name, v in data.get(table, {}).items():
             if name not in keys:
                 raise ParameterError(f"unknown parameter {table}.{name!r} (known: {', '.join(keys)})")
@@ -270,11 +282,6 @@ def _psds(params: ModelParams):
 _CONTACTS = [f"contact_force_{s}{i}" for i in range(1, 5) for s in "LR"]
 
 
-def _rms_outputs(sysm, names, pv, pc, speed, lo, hi, n, kind):
-    r = L.fullcar_floor_rms(sysm, pv, pc, speed, lo, hi, n, outputs=names, kind=kind)
-    return {k: r[k]["total"] for k in names}
-
-
 def scenario_response(vehicle, fda: FDAParams | None, s: Scenario, params: ModelParams,
                       n: int) -> dict:
     """Quasi-linear rms at the three floor points, of the wheel forces, stroke and
@@ -282,28 +289,31 @@ def scenario_response(vehicle, fda: FDAParams | None, s: Scenario, params: Model
     pv, pc = _psds(params)
     sp = s.speed_kmh / KMH
     cb = carbody_of(s)
+    H = None
     if fda is None:
         sysm = L.full_car(vehicle, params.track_model, params.contact, carbody=cb)
-        stroke = spring = 0.0
+        stroke = 0.0
     else:
         q = L.fullcar_quasi_linear(vehicle, fda, pv, pc, sp, s.lambda_min_m, s.lambda_max_m,
                                    law="gaussian", n=n, track=params.track_model,
                                    contact=params.contact, rtol=1e-4, carbody=cb)
-        sysm = q["system"]
+        sysm, H = q["system"], q["frequency_response"]
         stroke = q["sigma_rel"]
         # plunger spring deflection z_pi - z_b = (z_pi - z_c) + (z_c - z_b)
         for tag in SECONDARY_POINTS:
             a, b = sysm.outputs[f"fda_rel_{tag}"], sysm.outputs[f"secondary_{tag}"]
             sysm.outputs[f"plunger_{tag}"] = L.Output(a.q + b.q, a.u + b.u)
-        pl = _rms_outputs(sysm, [f"plunger_{t}" for t in SECONDARY_POINTS], pv, pc, sp,
-                          s.lambda_min_m, s.lambda_max_m, n, "displacement")
-        spring = math.sqrt(np.mean(np.square(list(pl.values()))))
-    floor = _rms_outputs(sysm, [f"floor_{p}" for p in POSITIONS], pv, pc, sp, s.lambda_min_m,
-                         s.lambda_max_m, n, "acceleration")
-    wf = _rms_outputs(sysm, _CONTACTS, pv, pc, sp, s.lambda_min_m, s.lambda_max_m, n,
-                      "displacement")
-    return {"floor": {p: floor[f"floor_{p}"] for p in POSITIONS},
-            "wheel_force": math.sqrt(np.mean(np.square(list(wf.values())))),
+    plungers = [f"plunger_{t}" for t in SECONDARY_POINTS] if fda is not None else []
+    outputs = {**{f"floor_{p}": "acceleration" for p in POSITIONS},
+               **{c: "displacement" for c in _CONTACTS + plungers}}
+    # one frequency response for every output (the quasi-linear fixed point's, when
+    # there is an FDA: the same system on the same grid)
+    var = L.band_variances(sysm, outputs, {"vertical": pv, "crosslevel": pc}, sp,
+                           s.lambda_min_m, s.lambda_max_m, n, H=H)
+    rms = dict(zip(outputs, np.sqrt(var["vertical"] + var["crosslevel"])))
+    spring = math.sqrt(np.mean([rms[k] ** 2 for k in plungers])) if plungers else 0.0
+    return {"floor": {p: float(rms[f"floor_{p}"]) for p in POSITIONS},
+            "wheel_force": math.sqrt(np.mean([rms[c] ** 2 for c in _CONTACTS])),
             "sigma_stroke_m": stroke, "sigma_spring_m": spring}
 
 
@@ -466,7 +476,8 @@ def spread(F: np.ndarray, n: int) -> list[int]:
 
 def _scenario_params(cfg: OptimizationConfig, s: Scenario, seed: int) -> ModelParams:
     p = ModelParams.from_dict({"track": {"lambda_min": s.lambda_min_m, "lambda_max": s.lambda_max_m},
-                               "run": {"seed": seed, "speed": s.speed_kmh / KMH}},
+                               "run": {"seed": seed, "speed": s.speed_kmh / KMH,
+                                       "duration": cfg.verify_duration_s}},
                               cfg.params.replace(fda=None))
     return p.replace(carbody=carbody_of(s))
 
@@ -558,7 +569,7 @@ def compute(cfg: OptimizationConfig, runner: Runner, checkpoint: Path | None = N
     meta = {"command": cfg.command, "bounds": {k: list(v) for k, v in cfg.bounds.items()},
             "robust": cfg.robust, "k": cfg.k, "stroke_sigmas": cfg.stroke_sigmas,
             "plunger_force_max_N": cfg.plunger_force_max_N, "verify_seeds": seeds,
-            "duration_s": cfg.params.run.duration, "n_freq": cfg.n_freq,
+            "duration_s": cfg.verify_duration_s, "n_freq": cfg.n_freq,
             "software": software_versions()}
     return Result("optimization", data, meta)
 
@@ -567,4 +578,4 @@ def quick_config(**kw) -> OptimizationConfig:
     """The ``--quick`` settings: two scenarios, a small population, short runs."""
     return OptimizationConfig(scenarios=make_scenarios(((3.0, 25.0), (3.0, 150.0)), (440.0,)),
                               pop_size=12, n_gen=4, n_freq=150, n_verify=2, verify_seeds=2,
-                              params=ModelParams.from_dict({"run": {"duration": 20.0}}), **kw)
+                              verify_duration_s=20.0, **kw)
