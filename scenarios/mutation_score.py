@@ -238,6 +238,15 @@ def _function(mutant: str) -> str:
     return re.sub(MANGLED, ".", name).replace("ǁ", ".")
 
 
+def _import_time(mutant: str) -> bool:
+    """A mutant of a function that runs at import time (see IMPORT_TIME)."""
+    return _function(mutant).startswith(IMPORT_TIME)
+
+
+#: pytest as mutmut runs it for a mutant (no cache, no random order)
+PYTEST = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-p", "no:randomly"]
+
+
 def _run_mutmut(mutmut: str, work: Path, jobs: int, max_minutes: float | None) -> bool:
     """``mutmut run`` in ``work``; stopped after ``max_minutes`` (True if it was stopped).
 
@@ -344,8 +353,7 @@ def _recheck_survivors(work: Path, modules: dict[str, str], keys: list[str] | No
     # every mutant, so it is left out and named
     ok, dropped = [], []
     for i in ids:
-        r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-                            "-p", "no:randomly", i], cwd=work / "mutants",
+        r = subprocess.run([*PYTEST, i], cwd=work / "mutants",
                            env=dict(os.environ, MUTANT_UNDER_TEST=""), capture_output=True)
         (ok if r.returncode == 0 else dropped).append(i)
     for i in dropped:
@@ -361,15 +369,14 @@ def _recheck_survivors(work: Path, modules: dict[str, str], keys: list[str] | No
         for k, v in sorted(codes.items()):
             if v != 0 or (keys is not None and _module(k, modules) not in keys):
                 continue
-            if any(_function(k).startswith(x) for x in IMPORT_TIME):
+            if _import_time(k):
                 continue
             if _equivalent(*_diff(work, mutmut, k)):
                 continue
             tried += 1
             env = dict(os.environ, MUTANT_UNDER_TEST=k)
             try:
-                r = subprocess.run([sys.executable, "-m", "pytest", "-x", "-q",
-                                    "-p", "no:cacheprovider", "-p", "no:randomly", *ids],
+                r = subprocess.run([*PYTEST, "-x", *ids],
                                    cwd=work / "mutants", env=env, capture_output=True,
                                    timeout=1800)
                 code = r.returncode
@@ -449,7 +456,7 @@ def main(argv=None) -> int:
             per[mod]["not checked"] += 1   # not checked, interrupted, suspicious, skipped
             continue
         if st in ("survived", "no tests"):
-            if any(fn.startswith(x) for x in IMPORT_TIME):
+            if _import_time(mut):
                 per[mod]["import time"] += 1
                 continue
             minus, plus = _diff(work, mutmut, mut)
