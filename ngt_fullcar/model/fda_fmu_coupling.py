@@ -37,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 from exudyn.advancedUtilities import CreateSymbolicUserFunction
-from exudyn.itemInterface import LoadForceVector
+from exudyn.itemInterface import LoadCoordinate, LoadForceVector, MarkerNodeCoordinate
 
 from ..fda import FDAParams
 from ._exu import ESYM, unique_prefix
@@ -113,6 +113,49 @@ def add_fmu_loads(builder, marker_pairs) -> list[tuple[str, str]]:
                                                 loadVectorUserFunction=func))
             pair.append(var)
         names.append(tuple(pair))
+    return names
+
+
+def _coordinate_load_function(terms):
+    def uf(mbs, t, load):
+        q = 0.0
+        for var, a in terms:
+            q = q + a * ESYM.variables.Get(var)
+        return q
+    return uf
+
+
+def add_fmu_coordinate_loads(builder, rows) -> list[tuple[str, str]]:
+    """The FDA forces as generalized forces on the coordinates they act on.
+
+    ``rows`` lists per FDA the (car point, bogie point) height rows as (node, coordinate,
+    coefficient) triples (the linearized point kinematics of the springs of the linear
+    network): a vertical force f at a point with row t is the generalized force f t.
+    One ``LoadCoordinate`` per coordinate reached (nine for the rigid car: z, roll and
+    pitch of three bodies) sums, in its symbolic function, coefficient times force over
+    the FDAs that reach it; the coupling writes the eight forces as for point loads
+    (:func:`add_fmu_loads`). Measured: a third of the cost of the eight vector point
+    loads, whose symbolic functions build a 3-vector on every call.
+
+    Returns the variable names (car, bogie) per FDA.
+    """
+    prefix = unique_prefix("fmuq")
+    names = [(f"{prefix}car{k}", f"{prefix}bogie{k}") for k in range(len(rows))]
+    terms: dict = {}
+    for pair, vars_ in zip(rows, names):
+        for row, var in zip(pair, vars_):
+            for node, coord, a in row:
+                terms.setdefault((node, coord), []).append((var, float(a)))
+    for pair in names:
+        for var in pair:
+            ESYM.variables.Add(var, 0.0)
+    mbs = builder.mbs
+    for (node, coord), tm in terms.items():
+        func = CreateSymbolicUserFunction(mbs, _coordinate_load_function(tm), "loadUserFunction",
+                                          itemTypeName="LoadCoordinate")
+        builder.keep_alive.append(func)
+        m = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=node, coordinate=coord))
+        mbs.AddLoad(LoadCoordinate(markerNumber=m, load=0.0, loadUserFunction=func))
     return names
 
 

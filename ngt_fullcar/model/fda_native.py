@@ -2,11 +2,13 @@
 
 Per FDA (docs/study.md section 2):
 
-* a massless point node follows the car-body attachment point exactly (spherical
-  joint on a body-fixed marker, so pitch and roll enter with exact kinematics);
 * the plunger is a 1-D mass (m_pi) moving along global z;
-* an ``ObjectGenericODE2`` puts the fluid mass matrix M_f on [z_c, z_pi] into the
-  system mass matrix, so the large fluid inertance is implicit;
+* the fluid mass matrix M_f on [z_c, z_pi] goes into the system mass matrix, so the
+  large fluid inertance is implicit: on the full car's linear network as T^T M_f T on
+  the car body's own coordinates (z_c = its linearized point height); standalone (the
+  quarter car, the element tests) through a massless point node that follows the
+  car-body point exactly (spherical joint on a body-fixed marker) and an
+  ``ObjectGenericODE2`` on [follower z, z_pi];
 * the plunger spring k_pi joins the plunger to the bogie-frame point;
 * the pressure-loss damper C_q v|v| acts between the car-body point and the
   plunger, as a Cartesian spring-damper with a user force function (symbolic:
@@ -53,7 +55,7 @@ JACOBIAN_ALPHA_CHANGE = 0.05
 class NativeFDA:
     """Indices of one native FDA in the Exudyn system."""
 
-    follower_node: int
+    follower_node: int              # -1 on a linear network (no follower node)
     plunger_node: int
     plunger_marker: int
     damper: int
@@ -62,6 +64,10 @@ class NativeFDA:
     #: symbolic variables of the controlled cross-section (C_q, alpha' rho A l), or None
     cq_var: str | None = None
     rate_var: str | None = None
+    #: on a linear network: the car point's height as (node, coordinate, coefficient)
+    car_terms: tuple = ()
+    #: on a linear network, a controlled FDA: T of its inertia object (M = T^T M_f T)
+    inertia_T: np.ndarray | None = None
 
 
 def is_controlled(fda: FDAParams) -> bool:
@@ -113,7 +119,8 @@ def damping_user_function(fda: FDAParams, symbolic: bool, builder: Builder, item
 def add_native_fda(b: Builder, car_body: int, car_local, car_global, bogie_body: int,
                    bogie_local, bogie_global, fda: FDAParams, symbolic: bool = True,
                    name: str = "fda", sensors=True, car_marker: int | None = None,
-                   bogie_marker: int | None = None) -> NativeFDA:
+                   bogie_marker: int | None = None, network=None, car_row: dict | None = None,
+                   bogie_row: dict | None = None) -> NativeFDA:
     """Add one FDA between a car-body point and a bogie-frame (or wheel) point.
 
     Parameters
@@ -138,25 +145,44 @@ def add_native_fda(b: Builder, car_body: int, car_local, car_global, bogie_body:
         True: all three; or the ones named ("damper_disp", "damper_force", "spring_force").
     car_marker, bogie_marker : int, optional
         Existing position markers at the two points (else new ones are made).
+    network : ngt_fullcar.model.fullcar.LinearNetwork, optional
+        With ``car_row`` and ``bogie_row`` (the two points' height rows on it): the fluid
+        inertia goes on the car body's own coordinates, M_f mapped by the linearized point
+        kinematics (T^T M_f T, T = [car row; plunger]), and the plunger spring joins the
+        network, instead of a follower node held on the car by a spherical joint (three
+        coordinates and three constraints fewer per FDA). Passive FDAs put T^T M_f T into
+        the network; a controlled one keeps it in its own ``ObjectGenericODE2``, whose mass
+        matrix the controller rewrites.
     """
     mbs = b.mbs
     car_m = car_marker if car_marker is not None else b.point(car_body, car_local)
-    follower = mbs.AddNode(NodePoint(referenceCoordinates=list(car_global)))
-    mbs.AddObject(ObjectJointSpherical(markerNumbers=[car_m, b.node_point(follower)]))
-
     plunger_obj, plunger_node = b.vertical_mass(fda.m_pi, car_global, gravity=False)
     plunger_m = b.point(plunger_obj, [0, 0, 0])
-
-    mf = fda.M_f
-    mass = np.zeros((4, 4))
-    mass[2, 2], mass[2, 3], mass[3, 2], mass[3, 3] = mf[0, 0], mf[0, 1], mf[1, 0], mf[1, 1]
-    # sparse: a dense 4x4 mass matrix makes Exudyn allocate on every residual (see sparse_matrix)
-    inertia = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[follower, plunger_node],
-                                              massMatrix=sparse_matrix(mass)))
-
     bogie_m = bogie_marker if bogie_marker is not None else b.point(bogie_body, bogie_local)
-    dz_spring = car_global[2] - bogie_global[2]
-    spring = b.vertical_spring(bogie_m, plunger_m, fda.k_pi, 0.0, 0.0, dz_spring)
+    mf = fda.M_f
+    car_terms, inertia_T = (), None
+    if network is None:
+        follower = mbs.AddNode(NodePoint(referenceCoordinates=list(car_global)))
+        mbs.AddObject(ObjectJointSpherical(markerNumbers=[car_m, b.node_point(follower)]))
+        mass = np.zeros((4, 4))
+        mass[2, 2], mass[2, 3], mass[3, 2], mass[3, 3] = mf[0, 0], mf[0, 1], mf[1, 0], mf[1, 1]
+        # sparse: a dense 4x4 mass matrix makes Exudyn allocate on every residual (see sparse_matrix)
+        inertia = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[follower, plunger_node],
+                                                  massMatrix=sparse_matrix(mass)))
+        dz_spring = car_global[2] - bogie_global[2]
+        spring = b.vertical_spring(bogie_m, plunger_m, fda.k_pi, 0.0, 0.0, dz_spring)
+    else:
+        follower = -1
+        plunger_row = {network.node(plunger_node, 1): 1.0}
+        network.element(bogie_row, plunger_row, fda.k_pi, 0.0)
+        car_terms = network.terms(car_row)
+        if is_controlled(fda):
+            inertia = network.mass_object(mbs, [car_row, plunger_row], mf)
+            inertia_T = network.local_T[-1]
+        else:
+            network.mass_element([car_row, plunger_row], mf)
+            inertia = -1
+        spring = -1     # no connector: FullCarModel.series gets the force from the strokes
 
     cq_var = rate_var = None
     if is_controlled(fda):
@@ -174,9 +200,10 @@ def add_native_fda(b: Builder, car_body: int, car_local, car_global, bogie_body:
         b.sensor_object(f"{name}_damper_disp", damper, OVT.Displacement)
     if "damper_force" in wanted:
         b.sensor_object(f"{name}_damper_force", damper, OVT.Force)
-    if "spring_force" in wanted:
+    if "spring_force" in wanted and network is None:
         b.sensor_object(f"{name}_spring_force", spring, OVT.Force)
-    return NativeFDA(follower, plunger_node, plunger_m, damper, spring, inertia, cq_var, rate_var)
+    return NativeFDA(follower, plunger_node, plunger_m, damper, spring, inertia, cq_var, rate_var,
+                     car_terms, inertia_T)
 
 
 class NativeController:
@@ -216,14 +243,24 @@ class NativeController:
 
     def initialize(self) -> None:
         """After ``mbs.Assemble()``: the ODE2 indices of the car-side and plunger coordinates."""
-        self._ic = np.array([self.mbs.GetNodeODE2Index(f.follower_node) + 2 for f in self.fdas])
-        self._ip = np.array([self.mbs.GetNodeODE2Index(f.plunger_node) for f in self.fdas])
+        mbs = self.mbs
+        self._ip = np.array([mbs.GetNodeODE2Index(f.plunger_node) for f in self.fdas])
+        if not any(f.car_terms for f in self.fdas):
+            n = mbs.systemData.ODE2Size()
+            self._car = np.zeros((len(self.fdas), n))
+            for r, f in enumerate(self.fdas):
+                self._car[r, mbs.GetNodeODE2Index(f.follower_node) + 2] = 1.0
+        else:   # linear network: the car point's height from its row (linearized kinematics)
+            self._car = np.zeros((len(self.fdas), mbs.systemData.ODE2Size()))
+            for r, f in enumerate(self.fdas):
+                for node, coord, a in f.car_terms:
+                    self._car[r, mbs.GetNodeODE2Index(node) + coord] += a
 
     def step(self, t_next: float) -> None:
         """Pre-step hook: the controller for the step ending at ``t_next``."""
         sd = self.mbs.systemData
         q, qd = np.asarray(sd.GetODE2Coordinates()), np.asarray(sd.GetODE2Coordinates_t())
-        z_c, v_c, z_pi, v_pi = q[self._ic], qd[self._ic], q[self._ip], qd[self._ip]
+        z_c, v_c, z_pi, v_pi = self._car @ q, self._car @ qd, q[self._ip], qd[self._ip]
         fda = self.fda
         a0, ad, _ = controller_step(fda, self.state, v_c, v_pi - v_c, z_pi - z_c, self.h)
         a1 = self.state.alpha
@@ -236,10 +273,13 @@ class NativeController:
             self._alpha_jac = a1.copy()
         for i, f in enumerate(self.fdas):
             if a1[i] != self._alpha_set[i]:   # at a limit alpha rests: nothing to write
-                trip[:, 2] = (M[i, 0, 0], M[i, 0, 1], M[i, 1, 0], M[i, 1, 1])
-                mc = exu.MatrixContainer()
-                mc.SetWithSparseMatrix(trip, numberOfRows=4, numberOfColumns=4,
-                                       useDenseMatrix=False)
+                if f.inertia_T is None:
+                    trip[:, 2] = (M[i, 0, 0], M[i, 0, 1], M[i, 1, 0], M[i, 1, 1])
+                    mc = exu.MatrixContainer()
+                    mc.SetWithSparseMatrix(trip, numberOfRows=4, numberOfColumns=4,
+                                           useDenseMatrix=False)
+                else:
+                    mc = sparse_matrix(f.inertia_T.T @ M[i] @ f.inertia_T)
                 self.mbs.SetObjectParameter(f.inertia, "massMatrix", mc)
                 self._alpha_set[i] = a1[i]
             self._cq_set[i](float(cq[i]))

@@ -15,21 +15,33 @@ Item layout (the benchmark of ``docs/performance.md`` chose it)
 * **four wheelsets**: rigid bodies free in bounce and roll, *without* constraints: no
   force acts on their pitch, yaw, x or y, so they stay at zero (recorded as held for the
   eigen analysis).
-* **track model B**: the sleepers (with rails) and the ballast masses are linear, so all
-  four track units form *one* ``ObjectGenericODE2`` with constant sparse M, K, D over
-  16 ``Node1D`` coordinates: per wheelset the rail-point heights left and right (the
+* **track model B**: the sleepers (with rails) and the ballast masses are linear: 16
+  ``Node1D`` coordinates, per wheelset the rail-point heights left and right (the
   sleeper's bounce is their mean, its roll their difference over the contact distance)
-  and the two ballast heights. A constant force vector holds the static contact loads,
-  so that zero coordinates are the static equilibrium. Zero-mass ``ObjectMass1D`` on
-  the rail nodes give position markers at the physical rail points.
-* **force elements**: vertical Cartesian spring-dampers (z stiffness only) for the
-  primary suspension (per wheel), the secondary suspension (four points) and the
-  linearized Hertzian contact (per wheel). The rail height under each wheel enters the
-  contact law as a displacement; an :class:`~ngt_fullcar.model._exu.InputFeeder` writes
-  the sampled heights into Exudyn symbolic variables once per step, and the symbolic
-  contact force reads them in C++.
+  and the two ballast heights, with constant M, K, D (:func:`track_matrices`). A
+  constant force vector holds the static contact loads, so that zero coordinates are
+  the static equilibrium. Zero-mass ``ObjectMass1D`` on the rail nodes give position
+  markers at the physical rail points.
+* **linear network** (:class:`LinearNetwork`): the primary suspension (per wheel), the
+  secondary suspension (four points), the FDA plunger springs, the passive FDAs' fluid
+  inertia and the track are *one* ``ObjectGenericODE2`` with constant sparse M, K, D
+  over the body nodes, the plungers and the track coordinates: each spring-damper acts
+  between two points whose heights are the linearized point kinematics of their bodies
+  (z + y phi - x theta, plus the modal deflection of a flexible car body). A rigid
+  rotation of the whole car (a gradient, a cant) is then an exact zero-energy motion,
+  as it is for springs that rotate with their bodies. Measured: 27 % less time than
+  one Cartesian connector per spring (the residual of ~40 connectors per Newton
+  iteration was the largest part of a run).
+* **wheel-rail contact**: a vertical Cartesian spring-damper per wheel (the linearized
+  Hertzian contact) between the rail marker and the wheel point. The rail height
+  under each wheel enters the contact law as a displacement; an
+  :class:`~ngt_fullcar.model._exu.InputFeeder` writes the sampled heights into Exudyn
+  symbolic variables once per step, and the symbolic contact force reads them in C++.
 * **FDA**: the native element of :mod:`ngt_fullcar.model.fda_native` at each secondary
-  point (or, for the FMU, vertical point loads at the same points).
+  point on the network (the plunger a ``Mass1D``, its damper a connector with the
+  quadratic pressure loss between the car-body marker and the plunger); for the FMU,
+  its forces as generalized forces on the coordinates of the same points
+  (:func:`~ngt_fullcar.model.fda_fmu_coupling.add_fmu_coordinate_loads`).
 
 The model starts in static equilibrium: every spring carries its static load in the
 reference configuration (the car is symmetric), the irregularities fade in over the
@@ -55,7 +67,7 @@ from ..parameters import ModelParams
 from ._exu import (ESYM, OVT, ROT_X_TO_Z, Builder, BuiltModel, displacement_input_law,
                    eigen_modes, sparse_matrix, unique_prefix)
 from .carbody_ffrf import FlexibleCarbody, add_flexible_carbody
-from .fda_fmu_coupling import add_fmu_loads, point_motion
+from .fda_fmu_coupling import add_fmu_coordinate_loads, point_motion
 from .fda_native import add_native_fda
 
 # Reference heights of the body centres of mass [m]. [A] Every marker lies at the
@@ -127,6 +139,115 @@ def track_matrices(p: ModelParams, loads: StaticLoads):
     return M, K, D, f0
 
 
+class LinearNetwork:
+    """Linear vertical spring-dampers between body points, as one constant sparse GenericODE2.
+
+    Each element joins a lower and an upper point whose heights are linear in the node
+    coordinates (a *row*: ODE2 position -> coefficient, the point kinematics linearized
+    about the reference state: z_p = z + y phi - x theta (+ the modal deflection of a
+    flexible car body)). The force on the upper point is preload - k (d - d0) - c d',
+    d = z_upper - z_lower: K += k t t^T, D += c t t^T, f += (preload + k d0) t, t = upper -
+    lower. A rigid rotation of the whole car deflects no element (tests/test_linear_network.py);
+    connectors with exact kinematics and global-z springs between points at different
+    heights deflect under the quasi-static pitch of a gradient and roll of a cant (0.8 mm
+    of a secondary spring at 0.035 rad). On level straight track the two agree to 1e-6.
+    """
+
+    def __init__(self):
+        self.nodes: list = []
+        self.start: dict = {}
+        self.size = 0
+        self._el: list = []            # (t dict, k, c, f0)
+        self._mass: list = []          # (rows, M2): T^T M2 T
+        self.owner: list = []          # position -> (node, coordinate)
+        self.local_T: list = []        # T of each mass_object, in its own coordinates
+        self.blocks: list = []         # (positions, M, K, D, f) constant blocks (the track)
+
+    def node(self, node: int, n: int) -> int:
+        """Register a node with n ODE2 coordinates; returns its first position."""
+        if node not in self.start:
+            self.start[node] = self.size
+            self.nodes.append(node)
+            self.owner.extend((node, i) for i in range(n))
+            self.size += n
+        return self.start[node]
+
+    def terms(self, row: dict) -> tuple:
+        """A row as (node, coordinate, coefficient) triples (positions are the network's own)."""
+        return tuple((*self.owner[i], float(a)) for i, a in sorted(row.items()))
+
+    def mass_element(self, rows, M2) -> None:
+        """Add T^T M2 T to the mass matrix (T: the rows stacked)."""
+        self._mass.append((list(rows), np.asarray(M2, dtype=float)))
+
+    def mass_object(self, mbs, rows, M2) -> int:
+        """T^T M2 T as an ``ObjectGenericODE2`` of its own over the rows' nodes.
+
+        Its mass matrix can be rewritten on its own (a controlled FDA's M_f(alpha)): the
+        nodes' coordinates in the object's order, and :meth:`mass_triplets` gives the
+        sparse entries of any M2.
+        """
+        nodes = sorted({self.owner[i][0] for r in rows for i in r}, key=self.start.get)
+        local, n = {}, 0
+        for nd in nodes:
+            for i in range(self.start[nd], self.start[nd] + self._width(nd)):
+                local[i] = n
+                n += 1
+        T = np.zeros((len(rows), n))
+        for r, row in enumerate(rows):
+            for i, a in row.items():
+                T[r, local[i]] += a
+        self.local_T.append(T)
+        return mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes,
+                                               massMatrix=sparse_matrix(T.T @ M2 @ T)))
+
+    def _width(self, node: int) -> int:
+        return sum(1 for nd, _ in self.owner if nd == node)
+
+    def rigid_row(self, node: int, x: float, y: float) -> dict:
+        """Height row of the point at local (x, y) of a Tait-Bryan node (6 coordinates)."""
+        o = self.node(node, 6)
+        return {o + 2: 1.0, o + 3: y, o + 4: -x}
+
+    def element(self, lower: dict, upper: dict, k: float, c: float, preload: float = 0.0,
+                d0: float = 0.0) -> None:
+        t = dict(upper)
+        for i, v in lower.items():
+            t[i] = t.get(i, 0.0) - v
+        self._el.append((t, k, c, preload + k * d0))
+
+    def matrices(self):
+        n = self.size
+        M, K, D, f = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n)), np.zeros(n)
+        for t, k, c, f0 in self._el:
+            v = np.zeros(n)
+            for i, a in t.items():
+                v[i] += a
+            K += k * np.outer(v, v)
+            D += c * np.outer(v, v)
+            f += f0 * v
+        for rows, M2 in self._mass:
+            T = np.zeros((len(rows), n))
+            for r, row in enumerate(rows):
+                for i, a in row.items():
+                    T[r, i] += a
+            M += T.T @ M2 @ T
+        for pos, Mb, Kb, Db, fb in self.blocks:
+            ix = np.ix_(pos, pos)
+            M[ix] += Mb
+            K[ix] += Kb
+            D[ix] += Db
+            f[pos] += fb
+        return M, K, D, f
+
+    def add_to(self, mbs) -> int:
+        M, K, D, f = self.matrices()
+        return mbs.AddObject(ObjectGenericODE2(
+            nodeNumbers=list(self.nodes), massMatrix=sparse_matrix(M),
+            stiffnessMatrix=sparse_matrix(K), dampingMatrix=sparse_matrix(D),
+            forceVector=[float(x) for x in f]))
+
+
 @dataclass
 class FullCarModel(BuiltModel):
     """A built full car: the Exudyn system and what a run needs to drive and read it."""
@@ -147,6 +268,7 @@ class FullCarModel(BuiltModel):
     track_nodes: list = field(default_factory=list)
     floor_x_along: np.ndarray | None = None     # the floor points along the car [m]
     flex: FlexibleCarbody | None = None         # the flexible car body (None: rigid)
+    network: LinearNetwork | None = None        # the linear springs and the track
 
     # ------------------------------------------------------------------ results
     def series(self, exc, coupling=None) -> dict:
@@ -231,9 +353,9 @@ class FullCarModel(BuiltModel):
                                      for i in range(4) for sd in "lr"], 1)
         if self.fda_mode == "native":
             s["fda_s_rel"] = np.stack([b.stored(f"fda{k}_damper_disp")[:, 3] for k in range(4)], 1)
-            # force of the plunger spring on the bogie frame (marker 0 of the spring), + up
-            s["fda_plunger_force"] = np.stack([b.stored(f"fda{k}_spring_force")[:, 3]
-                                               for k in range(4)], 1)
+            # force of the plunger spring on the bogie frame, + up: k_pi times its stretch,
+            # (z_pi - z_c) + (z_c - z_b) from the relaxed start
+            s["fda_plunger_force"] = self.params.fda.k_pi * (s["fda_s_rel"] + s["sec_stroke"])
         elif self.fda_mode == "fmu" and coupling is not None:
             s.update(coupling.series(t))
         return s
@@ -340,11 +462,14 @@ def build_full_car(params: ModelParams, fda_mode: str = "none",
         car, car_n = b.rigid_body(v.m_carbody, v.i_carbody_roll, v.i_carbody_pitch,
                                   [0, 0, Z_CARBODY], free=("z", "roll", "pitch"))
     model.bodies["carbody"], model.nodes["carbody"] = car, car_n
-    bogies = []
+    net = LinearNetwork()
+    net.node(car_n, 6)
+    bogies, bogie_n = [], []
     for j, xb in enumerate(bogie_x):
         bo, bo_n = b.rigid_body(v.m_bogie, v.i_bogie_roll, v.i_bogie_pitch, [xb, 0, Z_BOGIE],
                                 free=("z", "roll", "pitch"))
         bogies.append(bo)
+        bogie_n.append(bo_n)
         model.bodies[f"bogie{j}"], model.nodes[f"bogie{j}"] = bo, bo_n
 
     # secondary suspension (and FDAs) -------------------------------------------
@@ -358,8 +483,14 @@ def build_full_car(params: ModelParams, fda_mode: str = "none",
             m_up = b.point(car, car_local) if flex is None else flex.marker(b, name)
             u0 = 0.0 if flex is None else flex.static_offset(name)
             car_global = [xb, sy * bs, Z_CARBODY + u0]
-            b.vertical_spring(m_low, m_up, v.k_secondary, v.c_secondary, loads.secondary,
-                              Z_CARBODY + u0 - Z_BOGIE)
+            car_row = net.rigid_row(car_n, xb, sy * bs)
+            if flex is not None:
+                o = net.node(flex.modal_node, flex.fe.n_modes)
+                for i, a in enumerate(flex.z_row(name)):
+                    car_row[o + i] = float(a)
+            bogie_row = net.rigid_row(bogie_n[j], 0.0, sy * bs)
+            net.element(bogie_row, car_row, v.k_secondary,
+                        v.c_secondary, loads.secondary, u0)
             bogie_local = [0, sy * bs, 0]
             k = len(model.fda_points)
             model.fda_points.append({"car_local": car_local, "car_global": car_global,
@@ -368,20 +499,21 @@ def build_full_car(params: ModelParams, fda_mode: str = "none",
                                      "car_marker": m_up, "bogie_marker": m_low,
                                      "car_modal_row": None if flex is None else flex.z_row(name),
                                      "car_static_offset": u0,
+                                     "car_terms": net.terms(car_row),
+                                     "bogie_terms": net.terms(bogie_row),
                                      "name": name})
             if fda_mode == "native":
                 model.fdas.append(add_native_fda(
                     b, car, car_local, car_global, bogies[j], bogie_local,
                     [xb, sy * bs, Z_BOGIE], fda, symbolic, name=f"fda{k}",
-                    sensors=("damper_disp", "spring_force"), car_marker=m_up, bogie_marker=m_low))
+                    sensors=("damper_disp",), car_marker=m_up, bogie_marker=m_low,
+                    network=net, car_row=car_row, bogie_row=bogie_row))
 
     # track model B: one linear GenericODE2 ----------------------------------------
     M, K, D, f0 = track_matrices(params, loads)
     tnodes = [mbs.AddNode(Node1D(referenceCoordinates=[0.0])) for _ in range(16)]
     model.track_nodes = tnodes
-    mbs.AddObject(ObjectGenericODE2(nodeNumbers=tnodes, massMatrix=sparse_matrix(M),
-                                    stiffnessMatrix=sparse_matrix(K),
-                                    dampingMatrix=sparse_matrix(D), forceVector=list(f0)))
+    net.blocks.append(([net.node(n, 1) for n in tnodes], M, K, D, f0))
     bc, bp, r = v.contact_semi_width, v.primary_semi_width, v.wheel_radius
     rail_markers = []
     for i, xw in enumerate(wheel_x):
@@ -401,9 +533,9 @@ def build_full_car(params: ModelParams, fda_mode: str = "none",
         for si, (side, sy) in enumerate(SIDES):
             tag = f"{i}{side[0]}"
             # primary spring between the axle box and the bogie frame
-            b.vertical_spring(b.point(ws, [0, sy * bp, 0]),
-                              b.point(bogies[j], [xw - bogie_x[j], sy * bp, 0]),
-                              v.k_primary, v.c_primary, loads.primary, Z_BOGIE - r)
+            net.element(net.rigid_row(ws_n, 0.0, sy * bp),
+                        net.rigid_row(bogie_n[j], xw - bogie_x[j], sy * bp),
+                        v.k_primary, v.c_primary, loads.primary)
             # wheel-rail contact with the rail height as input
             var = prefix + f"w{tag}"
             rate_var = prefix + f"dw{tag}" if with_rate else None
@@ -419,9 +551,12 @@ def build_full_car(params: ModelParams, fda_mode: str = "none",
                                    user_function=uf)
             b.sensor_object(f"contact_{tag}", co, OVT.Force)
 
+    net.add_to(mbs)
+    model.network = net
+
     if fda_mode == "fmu":
-        model.fmu_vars = add_fmu_loads(b, [(pt["car_marker"], pt["bogie_marker"])
-                                           for pt in model.fda_points])
+        model.fmu_vars = add_fmu_coordinate_loads(
+            b, [(pt["car_terms"], pt["bogie_terms"]) for pt in model.fda_points])
 
     # sensors (the rest of the series comes from these by exact kinematics) -------------
     # front/centre/rear are sensors; the points along the car come from the coordinates
