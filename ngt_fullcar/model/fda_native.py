@@ -119,8 +119,8 @@ def damping_user_function(fda: FDAParams, symbolic: bool, builder: Builder, item
 def add_native_fda(b: Builder, car_body: int, car_local, car_global, bogie_body: int,
                    bogie_local, bogie_global, fda: FDAParams, symbolic: bool = True,
                    name: str = "fda", sensors=True, car_marker: int | None = None,
-                   bogie_marker: int | None = None, network=None, car_row: dict | None = None,
-                   bogie_row: dict | None = None) -> NativeFDA:
+                   bogie_marker: int | None = None, network=None,
+                   car_row: dict | None = None) -> NativeFDA:
     """Add one FDA between a car-body point and a bogie-frame (or wheel) point.
 
     Parameters
@@ -146,13 +146,13 @@ def add_native_fda(b: Builder, car_body: int, car_local, car_global, bogie_body:
     car_marker, bogie_marker : int, optional
         Existing position markers at the two points (else new ones are made).
     network : ngt_fullcar.model.fullcar.LinearNetwork, optional
-        With ``car_row`` and ``bogie_row`` (the two points' height rows on it): the fluid
-        inertia goes on the car body's own coordinates, M_f mapped by the linearized point
-        kinematics (T^T M_f T, T = [car row; plunger]), and the plunger spring joins the
-        network, instead of a follower node held on the car by a spherical joint (three
-        coordinates and three constraints fewer per FDA). Passive FDAs put T^T M_f T into
-        the network; a controlled one keeps it in its own ``ObjectGenericODE2``, whose mass
-        matrix the controller rewrites.
+        With ``car_row`` (the car point's height row on it): the fluid inertia goes on the
+        car body's own coordinates, M_f mapped by the linearized point kinematics
+        (T^T M_f T, T = [car row; plunger]), instead of a follower node held on the car by
+        a spherical joint (three coordinates and three constraints fewer per FDA). Passive
+        FDAs put T^T M_f T into the network; a controlled one keeps it in its own
+        ``ObjectGenericODE2``, whose mass matrix the controller rewrites. The plunger
+        spring and the damper stay connectors with exact point kinematics.
     """
     mbs = b.mbs
     car_m = car_marker if car_marker is not None else b.point(car_body, car_local)
@@ -161,6 +161,12 @@ def add_native_fda(b: Builder, car_body: int, car_local, car_global, bogie_body:
     bogie_m = bogie_marker if bogie_marker is not None else b.point(bogie_body, bogie_local)
     mf = fda.M_f
     car_terms, inertia_T = (), None
+    # the plunger spring keeps the exact kinematics of the bogie point, as the FMU path
+    # does: on the linear network it would follow the linearized point, which in the
+    # 0.12 rad cant of Test Track 3 is y (phi - sin phi) = 0.29 mm off, and the plunger
+    # stroke would part from the FMU's by that offset (measured: 2 % nrms against 0.5 %)
+    dz_spring = car_global[2] - bogie_global[2]
+    spring = b.vertical_spring(bogie_m, plunger_m, fda.k_pi, 0.0, 0.0, dz_spring)
     if network is None:
         follower = mbs.AddNode(NodePoint(referenceCoordinates=list(car_global)))
         mbs.AddObject(ObjectJointSpherical(markerNumbers=[car_m, b.node_point(follower)]))
@@ -169,12 +175,9 @@ def add_native_fda(b: Builder, car_body: int, car_local, car_global, bogie_body:
         # sparse: a dense 4x4 mass matrix makes Exudyn allocate on every residual (see sparse_matrix)
         inertia = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[follower, plunger_node],
                                                   massMatrix=sparse_matrix(mass)))
-        dz_spring = car_global[2] - bogie_global[2]
-        spring = b.vertical_spring(bogie_m, plunger_m, fda.k_pi, 0.0, 0.0, dz_spring)
     else:
         follower = -1
         plunger_row = {network.node(plunger_node, 1): 1.0}
-        network.element(bogie_row, plunger_row, fda.k_pi, 0.0)
         car_terms = network.terms(car_row)
         if is_controlled(fda):
             inertia = network.mass_object(mbs, [car_row, plunger_row], mf)
@@ -182,7 +185,6 @@ def add_native_fda(b: Builder, car_body: int, car_local, car_global, bogie_body:
         else:
             network.mass_element([car_row, plunger_row], mf)
             inertia = -1
-        spring = -1     # no connector: FullCarModel.series gets the force from the strokes
 
     cq_var = rate_var = None
     if is_controlled(fda):
@@ -200,7 +202,7 @@ def add_native_fda(b: Builder, car_body: int, car_local, car_global, bogie_body:
         b.sensor_object(f"{name}_damper_disp", damper, OVT.Displacement)
     if "damper_force" in wanted:
         b.sensor_object(f"{name}_damper_force", damper, OVT.Force)
-    if "spring_force" in wanted and network is None:
+    if "spring_force" in wanted:
         b.sensor_object(f"{name}_spring_force", spring, OVT.Force)
     return NativeFDA(follower, plunger_node, plunger_m, damper, spring, inertia, cq_var, rate_var,
                      car_terms, inertia_T)

@@ -23,8 +23,7 @@ Item layout (the benchmark of ``docs/performance.md`` chose it)
   the static equilibrium. Zero-mass ``ObjectMass1D`` on the rail nodes give position
   markers at the physical rail points.
 * **linear network** (:class:`LinearNetwork`): the primary suspension (per wheel), the
-  secondary suspension (four points), the FDA plunger springs, the passive FDAs' fluid
-  inertia and the track are *one* ``ObjectGenericODE2`` with constant sparse M, K, D
+  secondary suspension (four points), the passive FDAs' fluid inertia and the track are *one* ``ObjectGenericODE2`` with constant sparse M, K, D
   over the body nodes, the plungers and the track coordinates: each spring-damper acts
   between two points whose heights are the linearized point kinematics of their bodies
   (z + y phi - x theta, plus the modal deflection of a flexible car body). A rigid
@@ -38,8 +37,9 @@ Item layout (the benchmark of ``docs/performance.md`` chose it)
   :class:`~ngt_fullcar.model._exu.InputFeeder` writes the sampled heights into Exudyn
   symbolic variables once per step, and the symbolic contact force reads them in C++.
 * **FDA**: the native element of :mod:`ngt_fullcar.model.fda_native` at each secondary
-  point on the network (the plunger a ``Mass1D``, its damper a connector with the
-  quadratic pressure loss between the car-body marker and the plunger); for the FMU,
+  point on the network (the plunger a ``Mass1D``, its spring a connector to the bogie
+  marker, its damper a connector with the quadratic pressure loss between the car-body
+  marker and the plunger, both with exact point kinematics as the FMU path); for the FMU,
   its forces as generalized forces on the coordinates of the same points
   (:func:`~ngt_fullcar.model.fda_fmu_coupling.add_fmu_coordinate_loads`).
 
@@ -353,9 +353,9 @@ class FullCarModel(BuiltModel):
                                      for i in range(4) for sd in "lr"], 1)
         if self.fda_mode == "native":
             s["fda_s_rel"] = np.stack([b.stored(f"fda{k}_damper_disp")[:, 3] for k in range(4)], 1)
-            # force of the plunger spring on the bogie frame, + up: k_pi times its stretch,
-            # (z_pi - z_c) + (z_c - z_b) from the relaxed start
-            s["fda_plunger_force"] = self.params.fda.k_pi * (s["fda_s_rel"] + s["sec_stroke"])
+            # force of the plunger spring on the bogie frame (marker 0 of the spring), + up
+            s["fda_plunger_force"] = np.stack([b.stored(f"fda{k}_spring_force")[:, 3]
+                                               for k in range(4)], 1)
         elif self.fda_mode == "fmu" and coupling is not None:
             s.update(coupling.series(t))
         return s
@@ -506,8 +506,8 @@ def build_full_car(params: ModelParams, fda_mode: str = "none",
                 model.fdas.append(add_native_fda(
                     b, car, car_local, car_global, bogies[j], bogie_local,
                     [xb, sy * bs, Z_BOGIE], fda, symbolic, name=f"fda{k}",
-                    sensors=("damper_disp",), car_marker=m_up, bogie_marker=m_low,
-                    network=net, car_row=car_row, bogie_row=bogie_row))
+                    sensors=("damper_disp", "spring_force"), car_marker=m_up,
+                    bogie_marker=m_low, network=net, car_row=car_row))
 
     # track model B: one linear GenericODE2 ----------------------------------------
     M, K, D, f0 = track_matrices(params, loads)
