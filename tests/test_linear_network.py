@@ -125,3 +125,36 @@ def test_network_statics_carry_the_weight():
     # each wheelset: the two primary springs push it down with half a bogie's share
     assert_allclose(ws, -(v.m_carbody / 2 + v.m_bogie) * 9.81 / 2, rtol=1e-12,
                     err_msg="primary preloads on the wheelsets")
+
+
+def test_controller_writes_the_whole_fluid_mass_matrix_on_the_network():
+    """A controlled FDA's M_f(alpha), rewritten each step, is T^T M_f(alpha) T entry by entry.
+
+    Reference: the study's M_f(alpha) (ngt_fullcar.fda) mapped by the car point's row;
+    the cross terms car x plunger are the ones a same-row sparsity pattern would drop.
+    """
+    import exudyn as exu
+    from ngt_fullcar.model.fda_native import NativeController
+    fda = preset("case5").replace(variant="active", controller="skyhook")
+    p = ModelParams().replace(fda=fda)
+    m = build_full_car(p, "native")
+    m.mbs.Assemble()
+    h = p.solver.step
+    ctrl = NativeController(m.mbs, m.fdas, fda, h, 10)
+    ctrl.initialize()
+    # a car-body velocity that makes skyhook move alpha away from its start
+    m.mbs.systemData.SetODE2Coordinates_t(np.full(m.mbs.systemData.ODE2Size(), 0.05))
+    for k in range(1, 4):
+        ctrl.step(k * h)
+    alpha = ctrl.state.alpha
+    assert np.any(alpha != fda.alpha), "the controller did not move alpha"
+    M = fda.M_f_of(alpha)
+    for i, f in enumerate(m.fdas):
+        got = m.mbs.GetObjectParameter(f.inertia, "massMatrix")
+        d = got.GetPythonObject() if isinstance(got, exu.MatrixContainer) else got
+        dense = np.zeros((d["numberOfRows"], d["numberOfColumns"]))
+        for r, c, v in np.asarray(d["triplets"]):     # duplicates add up, as in Exudyn
+            dense[int(r), int(c)] += v
+        want = f.inertia_T.T @ M[i] @ f.inertia_T
+        assert_allclose(dense, want, rtol=1e-12, atol=1e-12 * np.abs(want).max(),
+                        err_msg=f"FDA {i}: mass matrix written by the controller")

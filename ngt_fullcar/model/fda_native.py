@@ -240,6 +240,18 @@ class NativeController:
         self._rate_set = [ESYM.variables.Get(f.rate_var).SetValue for f in self.fdas]
         self._trip = np.zeros((4, 3))
         self._trip[:, :2] = [[2, 2], [2, 3], [3, 2], [3, 3]]
+        # on a network, T^T M_f(alpha) T keeps the sparsity of |T|^T 1 |T|: fixed triplets
+        # (building a sparse matrix per step and FDA took ~0.1 ms, twice the step)
+        self._net_trip = []
+        for f in self.fdas:
+            if f.inertia_T is None:
+                self._net_trip.append(None)
+                continue
+            a = np.abs(f.inertia_T)
+            rows, cols = np.nonzero(a.T @ np.ones((len(a), len(a))) @ a)
+            t = np.zeros((len(rows), 3))
+            t[:, 0], t[:, 1] = rows, cols
+            self._net_trip.append((t, rows, cols, f.inertia_T.shape[1]))
         self._alpha_set = self.state.alpha.copy()   # alpha whose M_f the solver has
         self._alpha_jac = self.state.alpha.copy()   # alpha of the last Jacobian update
 
@@ -281,7 +293,11 @@ class NativeController:
                     mc.SetWithSparseMatrix(trip, numberOfRows=4, numberOfColumns=4,
                                            useDenseMatrix=False)
                 else:
-                    mc = sparse_matrix(f.inertia_T.T @ M[i] @ f.inertia_T)
+                    t, rows, cols, n = self._net_trip[i]
+                    t[:, 2] = (f.inertia_T.T @ M[i] @ f.inertia_T)[rows, cols]
+                    mc = exu.MatrixContainer()
+                    mc.SetWithSparseMatrix(t, numberOfRows=n, numberOfColumns=n,
+                                           useDenseMatrix=False)
                 self.mbs.SetObjectParameter(f.inertia, "massMatrix", mc)
                 self._alpha_set[i] = a1[i]
             self._cq_set[i](float(cq[i]))
