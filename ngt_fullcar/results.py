@@ -184,8 +184,9 @@ def entry_from_files(out: Path, name: str, what: str) -> dict | None:
     """A manifest entry for a step of an earlier run, read from the step's own JSON.
 
     Used when ``MANIFEST.json`` has no entry for a step whose files are present (a
-    folder written by runs of single steps): the command comes from the file's
-    ``meta`` (or top-level ``command``), the wall time when the file records it.
+    folder written by runs of single steps), or an entry that names another command than
+    the files do (a run stopped before it wrote the manifest): the command comes from the
+    file's ``meta`` (or top-level ``command``), the wall time when the file records it.
     """
     path = out / STEP_JSON[name]
     try:
@@ -226,10 +227,13 @@ def regenerate(out: str | Path, runner: Runner, quick: bool = False, only=None,
         except (ValueError, KeyError, TypeError):
             done = {}
     for name, what, _ in STEPS:
-        if name not in only and name not in done:
-            entry = entry_from_files(out, name, what)
-            if entry:
-                done[name] = entry
+        if name in only:
+            continue
+        entry = entry_from_files(out, name, what)
+        # the files are the record: a run stopped after writing them, before the
+        # manifest, leaves an entry that names the command of an older run
+        if entry and (name not in done or done[name].get("command") != entry["command"]):
+            done[name] = entry
     for name, what, fn in STEPS:
         if name not in only:
             continue

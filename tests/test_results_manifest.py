@@ -77,3 +77,26 @@ def test_report_refuses_a_study_it_cannot_rebuild(tmp_path, capsys):
     assert main(["report", str(tmp_path / "q.json")]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "must be one of table52, fda_variants, optimization" in err, err
+
+
+def test_files_newer_than_the_manifest_entry_win(tmp_path, monkeypatch):
+    # a run wrote quarter's files and was stopped before the manifest: the manifest still
+    # names the older command, the file the newer one; the file is the record
+    (tmp_path / "MANIFEST.json").write_text(json.dumps({"steps": [
+        {"step": "quarter", "files": "q", "command": "cmd old", "wall_s": 100}]}))
+    (tmp_path / "quarter_car_tables.json").write_text(json.dumps(
+        {"meta": {"command": "cmd stopped"}}))
+    steps = [("quarter", "q", _fake_step("quarter")), ("design", "d", _fake_step("design"))]
+    monkeypatch.setattr(res, "STEPS", steps)
+    monkeypatch.setattr(res, "STEP_NAMES", tuple(s[0] for s in steps))
+    res.regenerate(tmp_path, _Runner(), only=["design"], command="cmd now", log=lambda *_: None)
+    manifest = json.loads((tmp_path / "MANIFEST.json").read_text())["steps"]
+    assert manifest[0] == {"step": "quarter", "files": "q", "command": "cmd stopped",
+                           "wall_s": None}, manifest
+    # an entry whose command agrees with its files keeps its wall time
+    res.regenerate(tmp_path, _Runner(), only=["design"], command="cmd now", log=lambda *_: None)
+    (tmp_path / "MANIFEST.json").write_text(json.dumps({"steps": [
+        {"step": "quarter", "files": "q", "command": "cmd stopped", "wall_s": 7}]}))
+    res.regenerate(tmp_path, _Runner(), only=["design"], command="cmd now", log=lambda *_: None)
+    manifest = json.loads((tmp_path / "MANIFEST.json").read_text())["steps"]
+    assert manifest[0]["wall_s"] == 7, manifest

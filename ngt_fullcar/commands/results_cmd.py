@@ -21,7 +21,7 @@ out/results-quick unless --out is given: a check of the whole chain, not results
 steps: """ + ", ".join(f"{n} ({w})" for n, w, _ in STEPS) + """
 
 examples:
-  ngt-fullcar results                          everything (about an hour on 2 cores)
+  ngt-fullcar results                          everything (about two hours on 2 cores)
   ngt-fullcar results --quick                  the whole chain in a few minutes
   ngt-fullcar results --only table52,fmu_vs_native
 """

@@ -23,8 +23,9 @@ Item layout (the benchmark of ``docs/performance.md`` chose it)
   the static equilibrium. Zero-mass ``ObjectMass1D`` on the rail nodes give position
   markers at the physical rail points.
 * **linear network** (:class:`LinearNetwork`): the primary suspension (per wheel), the
-  secondary suspension (four points), the passive FDAs' fluid inertia and the track are *one* ``ObjectGenericODE2`` with constant sparse M, K, D
-  over the body nodes, the plungers and the track coordinates: each spring-damper acts
+  secondary suspension (four points), the passive FDAs' fluid inertia and the track
+  are *one* ``ObjectGenericODE2`` with constant sparse M, K, D over the body nodes,
+  the plungers and the track coordinates: each spring-damper acts
   between two points whose heights are the linearized point kinematics of their bodies
   (z + y phi - x theta, plus the modal deflection of a flexible car body). A rigid
   rotation of the whole car (a gradient, a cant) is then an exact zero-energy motion,
@@ -183,9 +184,9 @@ class LinearNetwork:
     def mass_object(self, mbs, rows, M2) -> int:
         """T^T M2 T as an ``ObjectGenericODE2`` of its own over the rows' nodes.
 
-        Its mass matrix can be rewritten on its own (a controlled FDA's M_f(alpha)): the
-        nodes' coordinates in the object's order, and :meth:`mass_triplets` gives the
-        sparse entries of any M2.
+        Its mass matrix can be rewritten on its own (a controlled FDA's M_f(alpha)); the
+        object's T (over its nodes' coordinates, in their order) is appended to
+        ``local_T``, so that the writer forms T^T M2 T for any M2.
         """
         nodes = sorted({self.owner[i][0] for r in rows for i in r}, key=self.start.get)
         local, n = {}, 0
@@ -211,6 +212,7 @@ class LinearNetwork:
 
     def element(self, lower: dict, upper: dict, k: float, c: float, preload: float = 0.0,
                 d0: float = 0.0) -> None:
+        """A spring-damper (k, c) between two rows; ``preload`` [N] compresses it at d = d0."""
         t = dict(upper)
         for i, v in lower.items():
             t[i] = t.get(i, 0.0) - v
