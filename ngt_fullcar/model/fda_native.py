@@ -64,9 +64,9 @@ class NativeFDA:
     #: symbolic variables of the controlled cross-section (C_q, alpha' rho A l), or None
     cq_var: str | None = None
     rate_var: str | None = None
-    #: on a linear network: the car point's height as (node, coordinate, coefficient)
+    #: the car point's height as (node, coordinate, coefficient) triples
     car_terms: tuple = ()
-    #: on a linear network, a controlled FDA: T of its inertia object (M = T^T M_f T)
+    #: a controlled FDA: T of its inertia object (its mass matrix is T^T M_f T)
     inertia_T: np.ndarray | None = None
 
 
@@ -175,6 +175,9 @@ def add_native_fda(b: Builder, car_body: int, car_local, car_global, bogie_body:
         # sparse: a dense 4x4 mass matrix makes Exudyn allocate on every residual (see sparse_matrix)
         inertia = mbs.AddObject(ObjectGenericODE2(nodeNumbers=[follower, plunger_node],
                                                   massMatrix=sparse_matrix(mass)))
+        car_terms = ((follower, 2, 1.0),)
+        if is_controlled(fda):          # [z_c, z_pi] are the follower's z and the plunger
+            inertia_T = np.array([[0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
     else:
         follower = -1
         plunger_row = {network.node(plunger_node, 1): 1.0}
@@ -238,15 +241,10 @@ class NativeController:
         self._k = 0
         self._cq_set = [ESYM.variables.Get(f.cq_var).SetValue for f in self.fdas]
         self._rate_set = [ESYM.variables.Get(f.rate_var).SetValue for f in self.fdas]
-        self._trip = np.zeros((4, 3))
-        self._trip[:, :2] = [[2, 2], [2, 3], [3, 2], [3, 3]]
-        # on a network, T^T M_f(alpha) T keeps the sparsity of |T|^T 1 |T|: fixed triplets
-        # (building a sparse matrix per step and FDA took ~0.1 ms, twice the step)
+        # T^T M_f(alpha) T keeps the sparsity of |T|^T 1 |T|: fixed triplets (building a
+        # sparse matrix per step and FDA took ~0.1 ms, twice the step)
         self._net_trip = []
         for f in self.fdas:
-            if f.inertia_T is None:
-                self._net_trip.append(None)
-                continue
             a = np.abs(f.inertia_T)
             rows, cols = np.nonzero(a.T @ np.ones((len(a), len(a))) @ a)
             t = np.zeros((len(rows), 3))
@@ -259,16 +257,11 @@ class NativeController:
         """After ``mbs.Assemble()``: the ODE2 indices of the car-side and plunger coordinates."""
         mbs = self.mbs
         self._ip = np.array([mbs.GetNodeODE2Index(f.plunger_node) for f in self.fdas])
-        if not any(f.car_terms for f in self.fdas):
-            n = mbs.systemData.ODE2Size()
-            self._car = np.zeros((len(self.fdas), n))
-            for r, f in enumerate(self.fdas):
-                self._car[r, mbs.GetNodeODE2Index(f.follower_node) + 2] = 1.0
-        else:   # linear network: the car point's height from its row (linearized kinematics)
-            self._car = np.zeros((len(self.fdas), mbs.systemData.ODE2Size()))
-            for r, f in enumerate(self.fdas):
-                for node, coord, a in f.car_terms:
-                    self._car[r, mbs.GetNodeODE2Index(node) + coord] += a
+        # the car point's height: the follower's z, or its row on the linear network
+        self._car = np.zeros((len(self.fdas), mbs.systemData.ODE2Size()))
+        for r, f in enumerate(self.fdas):
+            for node, coord, a in f.car_terms:
+                self._car[r, mbs.GetNodeODE2Index(node) + coord] += a
 
     def step(self, t_next: float) -> None:
         """Pre-step hook: the controller for the step ending at ``t_next``."""
@@ -281,23 +274,16 @@ class NativeController:
         M = fda.M_f_of(a1)
         cq = fda.C_q_of(a1)
         r = fda.rho_A_l
-        trip = self._trip
         if np.any(np.abs(a1 / self._alpha_jac - 1.0) > JACOBIAN_ALPHA_CHANGE):
             self.mbs.solverSignalJacobianUpdate = True
             self._alpha_jac = a1.copy()
         for i, f in enumerate(self.fdas):
             if a1[i] != self._alpha_set[i]:   # at a limit alpha rests: nothing to write
-                if f.inertia_T is None:
-                    trip[:, 2] = (M[i, 0, 0], M[i, 0, 1], M[i, 1, 0], M[i, 1, 1])
-                    mc = exu.MatrixContainer()
-                    mc.SetWithSparseMatrix(trip, numberOfRows=4, numberOfColumns=4,
-                                           useDenseMatrix=False)
-                else:
-                    t, rows, cols, n = self._net_trip[i]
-                    t[:, 2] = (f.inertia_T.T @ M[i] @ f.inertia_T)[rows, cols]
-                    mc = exu.MatrixContainer()
-                    mc.SetWithSparseMatrix(t, numberOfRows=n, numberOfColumns=n,
-                                           useDenseMatrix=False)
+                t, rows, cols, n = self._net_trip[i]
+                t[:, 2] = (f.inertia_T.T @ M[i] @ f.inertia_T)[rows, cols]
+                mc = exu.MatrixContainer()
+                mc.SetWithSparseMatrix(t, numberOfRows=n, numberOfColumns=n,
+                                       useDenseMatrix=False)
                 self.mbs.SetObjectParameter(f.inertia, "massMatrix", mc)
                 self._alpha_set[i] = a1[i]
             self._cq_set[i](float(cq[i]))

@@ -140,6 +140,16 @@ def track_matrices(p: ModelParams, loads: StaticLoads):
     return M, K, D, f0
 
 
+def _stack(rows, n: int, position=None) -> np.ndarray:
+    """The rows (position -> coefficient) as a (len(rows), n) matrix; ``position`` maps
+    network positions to columns (default: the same)."""
+    T = np.zeros((len(rows), n))
+    for r, row in enumerate(rows):
+        for i, a in row.items():
+            T[r, i if position is None else position[i]] += a
+    return T
+
+
 class LinearNetwork:
     """Linear vertical spring-dampers between body points, as one constant sparse GenericODE2.
 
@@ -194,10 +204,7 @@ class LinearNetwork:
             for i in range(self.start[nd], self.start[nd] + self._width(nd)):
                 local[i] = n
                 n += 1
-        T = np.zeros((len(rows), n))
-        for r, row in enumerate(rows):
-            for i, a in row.items():
-                T[r, local[i]] += a
+        T = _stack(rows, n, local)
         self.local_T.append(T)
         return mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes,
                                                massMatrix=sparse_matrix(T.T @ M2 @ T)))
@@ -229,10 +236,7 @@ class LinearNetwork:
             D += c * np.outer(v, v)
             f += f0 * v
         for rows, M2 in self._mass:
-            T = np.zeros((len(rows), n))
-            for r, row in enumerate(rows):
-                for i, a in row.items():
-                    T[r, i] += a
+            T = _stack(rows, n)
             M += T.T @ M2 @ T
         for pos, Mb, Kb, Db, fb in self.blocks:
             ix = np.ix_(pos, pos)
