@@ -881,6 +881,60 @@ def frequency_response(sysm: LinearSystem, omega) -> np.ndarray:
     return np.linalg.solve(Z, F)
 
 
+class LowRankResponse:
+    """:func:`frequency_response` for many constant FDA dampings c, one solve in all.
+
+    The FDA damping matrix is D_fda = P P^T with P of rank r (the number of FDAs: each
+    FDA adds one term d d^T). With the dynamic stiffness Z0 at the first damping c0,
+    Z(c) = Z0 + (c - c0) j w P P^T, and Woodbury's identity gives, with X = Z0^-1 F and
+    Y = Z0^-1 P (solved once),
+
+        Z(c)^-1 F = X - Y (I + dc j w P^T Y)^-1 dc j w P^T X,     dc = c - c0,
+
+    an r x r solve per frequency. Referring to Z0 at a damped c0 (not at c = 0) keeps
+    the update well conditioned: the undamped plunger resonance never enters.
+
+    Parameters
+    ----------
+    sysm : LinearSystem (its ``c_fda`` is not used)
+    omega : angular frequencies [rad/s]
+    """
+
+    def __init__(self, sysm: LinearSystem, omega):
+        self.sysm = sysm
+        self.w = np.atleast_1d(np.asarray(omega, float))
+        lam, vec = np.linalg.eigh(sysm.D_fda)
+        keep = lam > 1e-12 * max(float(np.max(np.abs(lam), initial=0.0)), 1e-300)
+        self.P = vec[:, keep] * np.sqrt(lam[keep])
+        self.c0 = None
+
+    def _first(self, c0: float) -> np.ndarray:
+        s, w = self.sysm, self.w
+        jw = 1j * w[:, None, None]
+        Z = s.K[None] + jw * (s.C[None] + c0 * s.D_fda[None]) + (jw ** 2) * s.M[None]
+        F = s.B_u[None] + jw * s.B_v[None] + (jw ** 2) * s.B_a[None]
+        n_in = F.shape[2]
+        rhs = np.concatenate([F, np.broadcast_to(self.P, (len(w),) + self.P.shape)], axis=2)
+        sol = np.linalg.solve(Z, rhs)
+        self.X, self.Y = sol[:, :, :n_in], sol[:, :, n_in:]
+        self.PtX = np.einsum("nr,knm->krm", self.P, self.X)
+        self.PtY = np.einsum("nr,knm->krm", self.P, self.Y)
+        self.c0 = float(c0)
+        return self.X
+
+    def __call__(self, c: float) -> np.ndarray:
+        """H (n_omega, n, n_in) at the constant FDA damping ``c`` [N s/m]."""
+        if self.c0 is None:
+            return self._first(c)
+        dc = float(c) - self.c0
+        if dc == 0.0:
+            return self.X
+        a = (1j * dc * self.w)[:, None, None]
+        r = self.P.shape[1]
+        G = np.linalg.solve(np.eye(r)[None] + a * self.PtY, a * self.PtX)
+        return self.X - self.Y @ G
+
+
 _KIND_POWER = {"displacement": 0, "velocity": 1, "acceleration": 2}
 
 
@@ -1144,7 +1198,7 @@ def fullcar_quasi_linear(vehicle: VehicleParams | None, fda: FDAParams, psd_vert
                          peak_factor: float = math.sqrt(2.0), n: int = 2000,
                          track: TrackModelParams | None = None,
                          contact: ContactParams | None = None, rtol: float = 1e-6,
-                         carbody: CarbodyParams | None = None) -> dict:
+                         carbody: CarbodyParams | None = None, solver: str = "direct") -> dict:
     """Quasi-linear full car with four FDAs under random irregularities.
 
     One equivalent damping is shared by the four FDAs, found self-consistently
@@ -1163,7 +1217,17 @@ def fullcar_quasi_linear(vehicle: VehicleParams | None, fda: FDAParams, psd_vert
     ``frequency_response`` (its :func:`frequency_response` on the grid of ``n``
     wavenumbers, for :func:`band_variances`). ``rtol`` is the relative tolerance of the
     fixed point; ``carbody`` as in :func:`full_car`.
+
+    ``solver``: "direct" solves the dynamic stiffness at every damping value the fixed
+    point tries; "low-rank" (constant-in-w laws only) solves it once, at the first
+    value, and updates it for the others exactly (Woodbury: the FDA damping matrix has
+    the rank of the number of FDAs, :class:`LowRankResponse`), several times faster;
+    the two agree to round-off (tests/test_linear_lowrank.py).
     """
+    if solver not in ("direct", "low-rank"):
+        raise ValueError(f"solver must be 'direct' or 'low-rank', not {solver!r}")
+    if solver == "low-rank" and law != "gaussian":
+        raise ValueError("solver='low-rank' needs a damping constant in w (law='gaussian')")
     base = full_car(vehicle, track, contact, fda, carbody=carbody)
     rel = [f"fda_rel_{p}" for p in SECONDARY_POINTS]
     Om = np.geomspace(2 * np.pi / lambda_max, 2 * np.pi / lambda_min, n)
@@ -1171,12 +1235,13 @@ def fullcar_quasi_linear(vehicle: VehicleParams | None, fda: FDAParams, psd_vert
     S = {"vertical": np.asarray(psd_vertical(Om), float),
          "crosslevel": np.asarray(psd_crosslevel(Om), float)}
     U = {e: profile_inputs(base, w, speed, e) for e in S}
+    response = LowRankResponse(base, w) if solver == "low-rank" else None
 
     def stats(c):
         # one solve per damping value, reused for both kinds and excitations (this is
         # rms_from_psd's integral written out on the same grid)
         s = base.with_c_fda(c)
-        H = frequency_response(s, w)
+        H = frequency_response(s, w) if response is None else response(c)
         Y = outputs_response(s, w, rel, "displacement", H)          # (n_w, 4, n_in)
         var = {"displacement": np.zeros(len(rel)), "velocity": np.zeros(len(rel))}
         for e in S:

@@ -322,6 +322,7 @@ def run(spec: RunSpec, *, progress: bool = False, keep_series: bool = True,
         mbs.Assemble()
         if coupling is not None:
             coupling.initialize()
+            feeder.set_hook(coupling.step_function())
         if controller is not None:
             controller.initialize()
         ss = simulation_settings(h, n_steps * h, sol.spectral_radius, sol.newton_rel_tol,

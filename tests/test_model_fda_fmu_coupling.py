@@ -66,23 +66,36 @@ def test_compiled_bank_equals_the_python_loop(monkeypatch):
 
     Each run counts which step it took: until 2026-12-17 a run's pre-step function held
     the Python step from before the coupling chose the compiled one, so every run (and
-    this test) used the Python loop while reporting ``compiled_bank``.
+    this test) used the Python loop while reporting ``compiled_bank``. Since 2026-12-18
+    the compiled run steps through the function the coupling generates (bound getters
+    and setters, unrolled), counted here; the general compiled step (``step_bound``) and
+    the Python loop (``step_state``) must not be called by it.
     """
     import ngt_fullcar.model.fda_fmu_coupling as C
     from ngt_fullcar.model.fda_fmu import FDAFmuBank
     from helpers import run_case
-    calls = {"step_state": 0, "step_bound": 0}
-    for name in calls:
+    calls = {"step_state": 0, "step_bound": 0, "generated": 0}
+    for name in ("step_state", "step_bound"):
         orig_step = getattr(FDAFmuBank, name)
 
         def counted(self, *a, _f=orig_step, _n=name, **k):
             calls[_n] += 1
             return _f(self, *a, **k)
         monkeypatch.setattr(FDAFmuBank, name, counted)
+    orig_gen = C.FmuCoupling._generate_step
+
+    def counting_generator(self):
+        f = orig_gen(self)
+
+        def step(t_next):
+            calls["generated"] += 1
+            f(t_next)
+        return step
+    monkeypatch.setattr(C.FmuCoupling, "_generate_step", counting_generator)
     p = ModelParams.from_dict({"run": {"duration": 6.0}})
     c = run_case("case4", "fmu", p)
     n_steps = round(6.0 / p.solver.step)
-    assert calls == {"step_state": 0, "step_bound": n_steps}, calls
+    assert calls == {"step_state": 0, "step_bound": 0, "generated": n_steps}, calls
     orig = C.FmuCoupling.__init__
 
     def python_only(self, *a, **k):
@@ -90,7 +103,49 @@ def test_compiled_bank_equals_the_python_loop(monkeypatch):
         orig(self, *a, **k)
     monkeypatch.setattr(C.FmuCoupling, "__init__", python_only)
     py = run_case("case4", "fmu", p)
-    assert calls == {"step_state": n_steps, "step_bound": n_steps}, calls
+    assert calls == {"step_state": n_steps, "step_bound": 0, "generated": n_steps}, calls
     assert c.summary["fmu"]["compiled_bank"] is True and py.summary["fmu"]["compiled_bank"] is False
     for k in ("acc_z_centre", "fda_s_rel", "fda_plunger_force", "wheel_force"):
         assert np.array_equal(c.series[k], py.series[k]), k
+
+
+def test_generated_step_equals_the_general_compiled_step(monkeypatch):
+    """The generated step against the general compiled one (``_pre_step_c``): bit for bit.
+
+    Also when the record is full (a coupling built without ``n_steps``): the generated
+    step then hands over to the general one, which grows the record.
+    """
+    import ngt_fullcar.model.fda_fmu_coupling as C
+    from helpers import run_case
+    p = ModelParams.from_dict({"run": {"duration": 6.0}})
+    fast = run_case("case2", "fmu", p)
+    monkeypatch.setattr(C.FmuCoupling, "_generate_step", lambda self: self._pre_step_c)
+    general = run_case("case2", "fmu", p)
+    orig = C.FmuCoupling.__init__
+
+    def unannounced(self, *a, **k):
+        k.pop("n_steps", None)
+        orig(self, *a[:6], n_steps=None, **k)
+    monkeypatch.undo()
+    monkeypatch.setattr(C.FmuCoupling, "__init__", unannounced)
+    grown = run_case("case2", "fmu", p)
+    for k in ("acc_z_centre", "fda_s_rel", "fda_plunger_force", "fda_car_force", "wheel_force"):
+        assert np.array_equal(fast.series[k], general.series[k]), k
+        assert np.array_equal(fast.series[k], grown.series[k]), k
+
+
+def test_input_feeder_set_hook_replaces_the_hook():
+    """The pre-step calls the hook given later with the step's end time; without a hook at
+    construction there is no call to replace (the generated function has none)."""
+    import pytest
+    from ngt_fullcar.model._exu import ESYM, InputFeeder, unique_prefix
+    name = unique_prefix("feedtest") + "x"
+    ESYM.variables.Add(name, 0.0)
+    seen = []
+    f = InputFeeder([name], np.array([[0.0], [1.5], [2.5]]), 2, 0.5, hook=lambda t: seen.append(("old", t)))
+    f.set_hook(lambda t: seen.append(("new", t)))
+    f.function(None, 0.5)
+    assert seen == [("new", 0.5)]
+    assert ESYM.variables.Get(name).Evaluate() == 1.5     # the row of t = 0.5 = step 1
+    with pytest.raises(ValueError, match="hook"):
+        InputFeeder([name], np.zeros((3, 1)), 2, 0.5).set_hook(print)

@@ -289,7 +289,18 @@ class InputFeeder:
             body += ["    if k % 1000 == 0:", "        progress(k)"]
         body.append("    return True")
         exec("\n".join(body), env)  # noqa: S102 - generated from the fixed template above
+        self._env = env
         return env["pre_step"]
+
+    def set_hook(self, hook) -> None:
+        """Replace the hook the generated function calls (one given at construction).
+
+        The FMU coupling generates its own step function only once the system is
+        assembled, after the pre-step function was installed.
+        """
+        if self.hook is None:
+            raise ValueError("set_hook needs an InputFeeder constructed with a hook")
+        self.hook = self._env["hook"] = hook
 
     def write(self, k: int, mbs=None) -> None:
         """Write the inputs of step ``k`` into the variables."""

@@ -296,7 +296,8 @@ def scenario_response(vehicle, fda: FDAParams | None, s: Scenario, params: Model
     else:
         q = L.fullcar_quasi_linear(vehicle, fda, pv, pc, sp, s.lambda_min_m, s.lambda_max_m,
                                    law="gaussian", n=n, track=params.track_model,
-                                   contact=params.contact, rtol=1e-4, carbody=cb)
+                                   contact=params.contact, rtol=1e-4, carbody=cb,
+                                   solver="low-rank")
         sysm, H = q["system"], q["frequency_response"]
         stroke = q["sigma_rel"]
         # plunger spring deflection z_pi - z_b = (z_pi - z_c) + (z_c - z_b)
