@@ -175,3 +175,15 @@ def test_verification_duration_reaches_the_runs_and_bad_ones_are_one_line(tmp_pa
         msg = str(err.value)
         assert msg.startswith(f"verify_duration_s = {bad!r} is not allowed: must be a number in "
                               "[10, 1000] s") and "\n" not in msg, msg
+
+
+def test_checkpoint_fingerprint_follows_the_model_code(monkeypatch):
+    # a search interrupted before a change of the fast model must not be resumed with
+    # the new one (2026-12-18: the low-rank solver resumed the direct solver's search)
+    cfg = O.OptimizationConfig()
+    a = O.fingerprint(cfg)
+    monkeypatch.setattr(O, "code_version", lambda: "0123456789abcdef")
+    assert O.fingerprint(cfg) != a
+    monkeypatch.undo()
+    monkeypatch.setattr(O, "file_digest", lambda path: "fedcba9876543210")
+    assert O.fingerprint(cfg) != a

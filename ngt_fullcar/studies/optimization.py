@@ -45,7 +45,7 @@ from ..parameters import CarbodyParams, ModelParams
 from ..paramtools import read_toml
 from ..runner import Runner
 from ..simulate import software_versions
-from ..spec import RunSpec
+from ..spec import RunSpec, code_version, file_digest
 from ..stats import mean_ci95, reduction
 from ..track import erri_psd
 from .base import Result
@@ -454,11 +454,15 @@ def checkpoint_path(runner: Runner) -> Path:
 
 
 def fingerprint(cfg: OptimizationConfig) -> str:
-    """What a checkpoint must match to be resumed (everything but n_gen and verification)."""
+    """What a checkpoint must match to be resumed (everything but n_gen and verification).
+
+    The code of the model and of this module count too: a search interrupted before a
+    change of the fast model starts afresh instead of mixing the two models.
+    """
     import hashlib
     key = repr((sorted((k, tuple(v)) for k, v in cfg.bounds.items()), cfg.scenarios, cfg.robust,
                 cfg.k, cfg.stroke_sigmas, cfg.plunger_force_max_N, cfg.pop_size, cfg.seed,
-                cfg.n_freq, cfg.params.to_dict()))
+                cfg.n_freq, cfg.params.to_dict(), code_version(), file_digest(__file__)))
     return hashlib.sha256(key.encode()).hexdigest()
 
 
