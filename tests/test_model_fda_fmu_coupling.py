@@ -66,7 +66,7 @@ def test_compiled_bank_equals_the_python_loop(monkeypatch):
 
     Each run counts which step it took: until 2026-12-17 a run's pre-step function held
     the Python step from before the coupling chose the compiled one, so every run (and
-    this test) used the Python loop while reporting ``compiled_bank``. Since 2026-12-18
+    this test) used the Python loop while reporting ``compiled_bank``. Since 2026-12-17
     the compiled run steps through the function the coupling generates (bound getters
     and setters, unrolled), counted here; the general compiled step (``step_bound``) and
     the Python loop (``step_state``) must not be called by it.

@@ -179,7 +179,7 @@ def test_verification_duration_reaches_the_runs_and_bad_ones_are_one_line(tmp_pa
 
 def test_checkpoint_fingerprint_follows_the_model_code(monkeypatch):
     # a search interrupted before a change of the fast model must not be resumed with
-    # the new one (2026-12-18: the low-rank solver resumed the direct solver's search)
+    # the new one (2026-12-17: the low-rank solver resumed the direct solver's search)
     cfg = O.OptimizationConfig()
     a = O.fingerprint(cfg)
     monkeypatch.setattr(O, "code_version", lambda: "0123456789abcdef")
