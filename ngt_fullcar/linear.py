@@ -872,13 +872,18 @@ def frequency_response(sysm: LinearSystem, omega) -> np.ndarray:
     -------
     (n_omega, n, n_in) complex array [m/m, rad/m].
     """
+    return np.linalg.solve(*_dynamic_system(sysm, omega))
+
+
+def _dynamic_system(sysm: LinearSystem, omega) -> tuple[np.ndarray, np.ndarray]:
+    """Dynamic stiffness Z (n_omega, n, n) and input matrix F (n_omega, n, n_in): Z q = F u."""
     w = np.atleast_1d(np.asarray(omega, float))
     cw = _c_value(sysm.c_fda, w)
     jw = 1j * w[:, None, None]
     Z = sysm.K[None] + jw * (sysm.C[None] + cw[:, None, None] * sysm.D_fda[None]) \
         + (jw ** 2) * sysm.M[None]
     F = sysm.B_u[None] + jw * sysm.B_v[None] + (jw ** 2) * sysm.B_a[None]
-    return np.linalg.solve(Z, F)
+    return Z, F
 
 
 class LowRankResponse:
@@ -909,10 +914,8 @@ class LowRankResponse:
         self.c0 = None
 
     def _first(self, c0: float) -> np.ndarray:
-        s, w = self.sysm, self.w
-        jw = 1j * w[:, None, None]
-        Z = s.K[None] + jw * (s.C[None] + c0 * s.D_fda[None]) + (jw ** 2) * s.M[None]
-        F = s.B_u[None] + jw * s.B_v[None] + (jw ** 2) * s.B_a[None]
+        w = self.w
+        Z, F = _dynamic_system(self.sysm.with_c_fda(float(c0)), w)
         n_in = F.shape[2]
         rhs = np.concatenate([F, np.broadcast_to(self.P, (len(w),) + self.P.shape)], axis=2)
         sol = np.linalg.solve(Z, rhs)

@@ -94,7 +94,6 @@ def test_files_newer_than_the_manifest_entry_win(tmp_path, monkeypatch):
     assert manifest[0] == {"step": "quarter", "files": "q", "command": "cmd stopped",
                            "wall_s": None}, manifest
     # an entry whose command agrees with its files keeps its wall time
-    res.regenerate(tmp_path, _Runner(), only=["design"], command="cmd now", log=lambda *_: None)
     (tmp_path / "MANIFEST.json").write_text(json.dumps({"steps": [
         {"step": "quarter", "files": "q", "command": "cmd stopped", "wall_s": 7}]}))
     res.regenerate(tmp_path, _Runner(), only=["design"], command="cmd now", log=lambda *_: None)
