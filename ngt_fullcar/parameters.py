@@ -519,7 +519,7 @@ class ContactParams(Params):
 
 PSD_NAMES = ("horizontal-low", "horizontal-high", "vertical-low", "vertical-high",
              "crosslevel-low", "crosslevel-high")
-LAYOUT_NAMES = ("test-track-3", "straight")
+LAYOUT_NAMES = ("test-track-3", "straight", "curve-r600")
 
 
 @dataclass(frozen=True)

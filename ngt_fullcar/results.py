@@ -29,12 +29,13 @@ from .render import markdown as md_
 from .render import quarter_car as r_quarter
 from .render import sensitivity as r_sens
 from .render import contact as r_contact
+from .render import stability as r_stab
 from .render import lateral as r_lat
 from .render import table52 as r_t52
 from .runner import Cache, Runner, check_key, check_writable
 from .studies import (band_sensitivity, contact_geometry, design_method, fda_variants,
-                      flexible_sensitivity, fmu_vs_native, lateral_ride, optimization,
-                      quarter_car, sensitivity, stability, table52)
+                      flexible_sensitivity, fmu_vs_native, lateral_ride, nonlinear_stability,
+                      optimization, quarter_car, running_safety, sensitivity, stability, table52)
 from .studies.base import Result
 
 
@@ -186,6 +187,32 @@ def step_lateral_ride(ctx: Context) -> list[Path]:
     return r_lat.write_ride(res, ctx.out / "lateral")
 
 
+#: the cases of results/lateral/nonlinear_stability: name -> (car, friction)
+NONLINEAR_CASES = {"ngt_dry": ("ngt", 0.4), "ngt_wet": ("ngt", 0.2), "mb1_dry": ("mb1", 0.4),
+                   "mb1_wet": ("mb1", 0.2)}
+
+
+def step_lateral_nonlinear(ctx: Context) -> list[Path]:
+    results = {}
+    for name, (car, mu) in NONLINEAR_CASES.items():
+        cfg = nonlinear_stability.NonlinearConfig(
+            vehicle=car, profile="s1002-60e1", creep="polach", friction=mu,
+            v_start_kmh=400.0 if ctx.quick else 600.0, v_end_kmh=100.0,
+            decel_kmh_s=20.0 if ctx.quick else 2.5, command=ctx.command)
+        results[name] = nonlinear_stability.compute(cfg)
+        if ctx.quick:
+            break
+    return r_stab.write_nonlinear_set(results, ctx.out / "lateral", ctx.command)
+
+
+def step_safety(ctx: Context) -> list[Path]:
+    cfg = running_safety.SafetyConfig(command=ctx.command)
+    if ctx.quick:
+        cfg = running_safety.SafetyConfig(cases=(("curve R 600 m, 100 km/h", "curve-r600", 100.0,
+                                                  20.0),), seeds=1, command=ctx.command)
+    return r_lat.write_safety(running_safety.compute(cfg, ctx.runner), ctx.out / "lateral")
+
+
 def step_contact(ctx: Context) -> list[Path]:
     cfg = contact_geometry.ContactConfig(command=ctx.command)
     return r_contact.write(contact_geometry.compute(cfg), ctx.out / "lateral" / "contact_s1002_60e1")
@@ -208,6 +235,9 @@ STEPS: list[tuple[str, str, Callable]] = [
     ("lateral_ride", "lateral/ride.md/.json", step_lateral_ride),
     ("contact", "lateral/contact_s1002_60e1/ (contact.md/.json, contact_functions.csv)",
      step_contact),
+    ("lateral_nonlinear", "lateral/nonlinear_stability.md/.json, lateral/nonlinear_*",
+     step_lateral_nonlinear),
+    ("safety", "lateral/safety.md/.json", step_safety),
     ("bench", "bench.json", step_bench),
 ]
 STEP_NAMES = tuple(s[0] for s in STEPS)
@@ -220,6 +250,8 @@ STEP_JSON = {"quarter": "quarter_car_tables.json", "design": "design_method.json
              "variants": "fda_variants.json", "optimize": "optimization/verified.json",
              "lateral_stability": "lateral/stability.json", "lateral_ride": "lateral/ride.json",
              "contact": "lateral/contact_s1002_60e1/contact.json",
+             "lateral_nonlinear": "lateral/nonlinear_stability.json",
+             "safety": "lateral/safety.json",
              "bench": "bench.json"}
 
 

@@ -57,8 +57,9 @@ MAX_CONTACT_LOSS_SHARE = 1e-3
 _BYTES_PER_SAMPLE = 8 * 4 * 4
 #: version of the summary.json layout; a cached run of another version is recomputed
 #: (3: the ``carbody`` entry, rms and Wz along the car; 4: the band-pass filtered
-#: instability criterion of the car in 3-D)
-SUMMARY_SCHEMA = 4
+#: instability criterion of the car in 3-D; 5: ``safety`` apart from the model's validity,
+#: the real profiles' quantities)
+SUMMARY_SCHEMA = 5
 
 
 class CorruptRun(UserError):
@@ -556,7 +557,7 @@ def _chain(functions):
 
 
 def ideal_track_response(veh, params: ModelParams, duration: float, y0: float = 2e-3,
-                         step: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+                         step: float | None = None, speed=None) -> tuple[np.ndarray, np.ndarray]:
     """The free response of a car in 3-D on ideal straight track after a lateral disturbance.
 
     The car of the description ``veh`` (built as in a run, at ``params.run.speed``) starts
@@ -575,6 +576,10 @@ def ideal_track_response(veh, params: ModelParams, duration: float, y0: float = 
         The initial lateral displacement of the wheelsets [m].
     step : float, optional
         The time step [s] (default ``params.solver.step``).
+    speed : callable, optional
+        ``speed(t)`` [m/s]: a speed that varies over the run (a run-down). Only the
+        real-profile contact (:class:`~ngt_fullcar.vehicle.ProfileContact`) takes the speed
+        in every step; a description without one is refused.
 
     Returns
     -------
@@ -589,8 +594,16 @@ def ideal_track_response(veh, params: ModelParams, duration: float, y0: float = 
         mbs = model.mbs
         names = model.input_names()
         zeros = np.zeros((1, len(names)))
+        hook = None
+        if speed is not None:
+            bank = model.contact_bank
+            if bank is None:
+                raise ValueError("a speed that varies needs the real-profile contact "
+                                 "(wheelrail.profile s1002-60e1, or creep polach)")
+            bank.set_speed(float(speed(0.0)))
+            hook = _speed_hook(bank, speed)
         feeder = InputFeeder(names, lambda k0, k1: np.zeros((k1 - k0, len(names))) + zeros[0],
-                             n_steps, h, True)
+                             n_steps, h, True, hook=hook)
         # no step tasks: the inputs are zero (a real-profile contact's input buffer too)
         feeder.install(mbs)
         mbs.Assemble()
@@ -611,6 +624,13 @@ def ideal_track_response(veh, params: ModelParams, duration: float, y0: float = 
         return ys[0][:, 0], np.stack([y[:, 2] for y in ys], 1)
     finally:
         model.release()
+
+
+def _speed_hook(bank, speed):
+    """The pre-step hook of a run-down: the contact law's speed at the next step."""
+    def hook(t_next):
+        bank.set_speed(float(speed(t_next)))
+    return hook
 
 
 def growth_rate(t: np.ndarray, y: np.ndarray, skip: float = 0.3) -> float:

@@ -222,3 +222,25 @@ def test_klingel_frequency_with_the_profile_element():
                                 y0=1e-4, step=2e-3)
     L = 2 * math.pi * math.sqrt(ws["r0"] * ws["b0"] / 0.2)
     assert_allclose(crossing_frequency(t, y[:, 0]), 5.0 / L, rtol=0.01)
+
+
+@pytest.mark.slow
+def test_quasi_static_curving_in_the_r600_curve():
+    """Test Track 2's R 600 m curve (150 mm cant), 100 km/h, no irregularities, S1002 on
+    60E1 with Polach's creep: the lateral wheel forces in the track plane sum to the car's
+    mass times the uncompensated acceleration v^2/R cos th - g sin th within 3 % (measured
+    0.5 %); the leading wheelsets run out to the flange root (5-6.2 mm) with an angle of
+    attack of a few mrad, as a bogie in a tight curve does."""
+    p = ModelParams.from_dict({"run": {"duration": 40.0, "speed": 100 / 3.6},
+                               "lateral": {"model": "3d"},
+                               "track": {"irregularities": False, "layout": "curve-r600"},
+                               "wheelrail": {"profile": "s1002-60e1", "creep": "polach"}})
+    s = run(RunSpec.for_case("baseline", "native", p)).series
+    late = (s["t"] > 22) & (s["t"] < 38)            # the whole car in the constant curve
+    v, theta = p.run.speed, math.asin(0.150 / 1.5)
+    a_unc = v ** 2 / 600 * math.cos(theta) - G_ACC * math.sin(theta)
+    assert_allclose(s["Y_N"][late].mean(0).sum(), p.vehicle.total_mass * a_unc, rtol=0.03)
+    y_lead = np.abs(s["wheelset_y_m"][late].mean(0)[[0, 2]])
+    assert np.all((y_lead > 4e-3) & (y_lead < 6.5e-3))
+    aoa = np.abs(s["angle_of_attack_rad"][late].mean(0)[[0, 2]])
+    assert np.all((aoa > 1e-3) & (aoa < 10e-3))

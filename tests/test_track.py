@@ -849,3 +849,17 @@ def test_raised_cosine_fade():
     for T in (0.0, -1.0):
         r = raised_cosine(t, T)
         assert r.shape == t.shape and np.all(r == 1.0), (T, r)
+
+
+def test_the_r600_curve_layout():
+    """The R 600 m curve of Test Track 2: straight, a 100 m clothoid (curvature and cant
+    linear), 1000 m at 1/600 m and 150 mm of cant (in a left curve the cant
+    z_l - z_r < 0: the outer, right rail is high, as in Test Track 3), back to straight;
+    level throughout."""
+    from ngt_fullcar.track.geometry import layout
+    lay = layout("curve-r600")
+    s = np.array([100.0, 250.0, 300.0, 800.0, 1350.0, 1450.0, 2500.0])
+    assert_allclose(lay.curvature(s), [0, 0.5 / 600, 1 / 600, 1 / 600, 0.5 / 600, 0, 0], atol=1e-12)
+    assert_allclose(lay.cant(s), [0, -0.075, -0.150, -0.150, -0.075, 0, 0], atol=1e-12)
+    assert_allclose(lay.height(s), 0.0, atol=1e-12)
+    assert lay.length == 3000.0

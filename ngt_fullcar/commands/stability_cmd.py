@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import argparse
 
-from ..parameters import MAX_SPEED_KMH, VEHICLES
+from ..errors import ParameterError
+from ..parameters import CREEP_LAWS, MAX_SPEED_KMH, PROFILES, VEHICLES
 from ..render import stability as r_stab
 from ..runner import check_writable
-from ..studies import stability
+from ..studies import nonlinear_stability, stability
 from .common import command_line, toml_from_args
 
 HELP = """\
@@ -33,13 +34,21 @@ def register(sub) -> None:
                        description=HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--vehicle", choices=tuple(VEHICLES), default="ngt",
                    help="the parameter set (default ngt)")
-    p.add_argument("--profile", choices=("conical",), default="conical",
-                   help="wheel/rail profiles: conical (knife-edge rails; real profiles in "
-                        "the time domain: ngt-fullcar run --profile s1002-60e1)")
+    p.add_argument("--profile", choices=PROFILES, default="conical",
+                   help="wheel/rail profiles (default conical: knife-edge rails); "
+                        "s1002-60e1 needs --nonlinear")
     p.add_argument("--conicity", type=float, nargs="+", default=[0.2], metavar="LAMBDA",
                    help="equivalent conicity, in (0, 0.6]; several give a curve (default 0.2)")
-    p.add_argument("--creep", choices=("linear",), default="linear",
-                   help="creep law (default linear: Kalker's theory)")
+    p.add_argument("--creep", choices=CREEP_LAWS, default=None,
+                   help="creep law: linear (Kalker, the default of the linear methods) or "
+                        "polach (saturating; the default of --nonlinear)")
+    p.add_argument("--friction", type=float, default=0.4,
+                   help="friction coefficient of Polach's creep, in (0, 1] (default 0.4 dry; "
+                        "0.2 wet)")
+    p.add_argument("--nonlinear", action="store_true",
+                   help="the nonlinear critical speed by the run-down method (a bifurcation "
+                        "diagram): from --v-max-kmh down to 100 km/h at 2.5 (km/h)/s, the "
+                        "car on real profiles or the cone, about a minute of computing")
     p.add_argument("--time-domain", action="store_true",
                    help="also the time-domain method (Exudyn runs, about 1-2 s each)")
     p.add_argument("--v-max-kmh", type=float, default=MAX_SPEED_KMH,
@@ -53,6 +62,14 @@ def register(sub) -> None:
 
 def main(args) -> int:
     toml = toml_from_args(args)
+    if args.nonlinear:
+        return _nonlinear(args, toml)
+    if args.profile != "conical":
+        raise ParameterError("--profile s1002-60e1 needs --nonlinear (the linear methods take "
+                             "conical wheels: give --profile conical, or add --nonlinear)")
+    if args.creep not in (None, "linear"):
+        raise ParameterError("--creep polach needs --nonlinear (the linear methods take "
+                             "Kalker's linear creep)")
     cfg = stability.StabilityConfig(vehicle=args.vehicle, conicities=tuple(args.conicity),
                                     overrides=toml, v_max_kmh=args.v_max_kmh,
                                     time_domain=args.time_domain, command=command_line())
@@ -71,5 +88,27 @@ def main(args) -> int:
             td = c["time_domain"]["critical_speed_kmh"]
             line += f"; time domain {'-' if td is None else format(td, '.1f')} km/h"
         print(line)
+    print(f"wrote {files[1]}")
+    return 0
+
+
+def _nonlinear(args, toml) -> int:
+    if len(args.conicity) != 1:
+        raise ParameterError("--nonlinear takes one --conicity (the cone's, for --profile conical)")
+    cfg = nonlinear_stability.NonlinearConfig(
+        vehicle=args.vehicle, profile=args.profile, creep=args.creep or "polach",
+        friction=args.friction, conicity=args.conicity[0], v_start_kmh=args.v_max_kmh,
+        overrides=toml, command=command_line())
+    cfg.validate()
+    out = check_writable(args.out, "--out")
+    res = nonlinear_stability.compute(cfg)
+    files = r_stab.write_nonlinear(res, out)
+    nl, ex, lc = (res["nonlinear"], res["linear_exudyn"], res["linear_equivalent_cone"])
+
+    def f(v):
+        return "-" if v is None else f"{v:.1f}"
+    print(f"nonlinear critical speed {f(nl['critical_speed_kmh'])} km/h (run-down); linear "
+          f"{f(ex['critical_speed_kmh'])} km/h (Exudyn's linearization), "
+          f"{f(lc['critical_speed_kmh'])} km/h (equivalent cone)")
     print(f"wrote {files[1]}")
     return 0

@@ -28,6 +28,11 @@ from ..io import atomic_save_npz
 from ..wheelrail import hertz_ellipse, kalker_coefficients
 from .geometry import ContactGeometry, ContactTable, contact_table
 
+#: the half-width of the moving average over the lateral shift that the tables get [m]:
+#: [A] 0.25 mm, the scale over which an elastic contact spreads the rigid geometry's jumps
+#: (CONTACT's roll of the Manchester benchmark rises from the tread to the flange over
+#: 0.5 mm, tests/test_profiles.py); the jumps of the rigid tables do not converge at 1.25 ms
+SMOOTH_WIDTH = 0.25e-3
 #: the smallest lateral relative curvature, as a share of the longitudinal one ([A], above)
 MIN_B_OVER_A = 0.05
 #: the names of the per-wheel tables, in the order of the compiled element's arrays
@@ -104,8 +109,18 @@ def dynamic_tables(g: ContactGeometry, table: ContactTable, E: float, nu: float,
             wheel["ah"][i, j], wheel["bh"][i, j] = h.a / scale, h.b / scale
             wheel["c11"][i, j], wheel["c22"][i, j], wheel["c23"][i, j] = c["C11"], c["C22"], c["C23"]
     rise = table.rise - np.interp(0.0, y, table.rise)
-    return DynamicTables(float(y[0]), dy, wheel, {"rise": rise, "roll": np.asarray(table.roll)},
-                         g.wheel_radius, g.taping_semi_width / 1e3, table.flange_shift())
+    ws = {"rise": rise, "roll": np.asarray(table.roll, dtype=float)}
+    if SMOOTH_WIDTH > 0:
+        k = max(1, int(round(SMOOTH_WIDTH / dy)))
+        win = np.ones(2 * k + 1) / (2 * k + 1)
+
+        def smooth(a):
+            pad = np.concatenate([np.repeat(a[:1], k), a, np.repeat(a[-1:], k)])
+            return np.convolve(pad, win, mode="valid")
+        wheel = {key: np.stack([smooth(v[:, j]) for j in range(2)], 1) for key, v in wheel.items()}
+        ws = {key: smooth(v) for key, v in ws.items()}
+    return DynamicTables(float(y[0]), dy, wheel, ws, g.wheel_radius, g.taping_semi_width / 1e3,
+                         table.flange_shift())
 
 
 def cone_tables(lam: float, r0: float, b0: float, rail_crown_radius: float, E: float, nu: float,
@@ -133,7 +148,7 @@ def cone_tables(lam: float, r0: float, b0: float, rail_crown_radius: float, E: f
 
 _MEMO: dict = {}
 #: the version of the cached tables' layout (a change of the law's tables renews them)
-CACHE_VERSION = 1
+CACHE_VERSION = 2
 
 
 def cache_dir() -> Path:

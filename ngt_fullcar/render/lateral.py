@@ -91,3 +91,40 @@ def write_ride(result, out: str | Path) -> list[Path]:
     L += ["", "Software: " + ", ".join(f"{k} {v}" for k, v in m["software"].items()
                                       if k != "platform")]
     return [result.save(out / "ride.json"), md_.write(out / "ride.md", L)]
+
+
+def write_safety(result, out: str | Path) -> list[Path]:
+    """``safety.json`` and ``safety.md`` (the running-safety study)."""
+    out = Path(out)
+    res = result.to_dict()
+    m = result.meta
+    rows = []
+    for r in res["rows"]:
+        rows.append([r["case"], _pm(r["max_y_over_q"], ".2f"), _pm(r["max_sum_y_kN"], ".1f"),
+                     f"{r['prudhomme_limit_kN']:.1f}",
+                     _pm({k: (None if v is None else 100 * v) for k, v in
+                          r["flange_contact_share"].items()}, ".2f"),
+                     _pm({k: (None if v is None else 100 * v) for k, v in
+                          r["wheel_lift_share"].items()}, ".3f"),
+                     _pm(r["max_angle_of_attack_mrad"], ".1f"), _pm(r["t_gamma_mean_N"], ".1f"),
+                     _pm(r["t_gamma_max_N"], ".0f"), _pm(r["max_wheelset_lateral_mm"], ".2f"),
+                     _pm(r["rms_acc_y_dyn_centre_m_s2"], ".3f"),
+                     f"{r['hunting_runs']}/{r['n_seeds']}", f"{r['safe_runs']}/{r['n_seeds']}"])
+    L = ["# Running safety on real profiles (EN 14363's quantities)", "", md_.written_by(m["command"]),
+         "", f"{m['vehicle']}, no FDA, new S1002 wheels on new 60E1 rails (1:40, 1435 / 1360 mm), "
+         f"Polach's creep at friction {m['friction']:g}; {m['seeds']} seeds (common random "
+         f"numbers) from {m['first_seed']}; ERRI B176 {', '.join(m['psd'])}, "
+         f"{m['band_m'][0]:g}-{m['band_m'][1]:g} m; the last 90 % of each run. Mean +- 95 % "
+         "interval over the seeds of each run's extreme (Y/Q and Sum Y of 2 m sliding means).",
+         ""]
+    L += md_.table(["case", "max Y/Q", "max Sum Y [kN]", "Prud'homme [kN]", "flange contact [%]",
+                    "wheel lifted [%]", "max angle of attack [mrad]", "T gamma mean [N]",
+                    "T gamma max [N]", "wheelsets max [mm]", "rms acc y dynamic [m/s^2]",
+                    "hunting runs", "runs within EN 14363's limits"], rows)
+    L += ["", "Limits: Y/Q 0.8 (Nadal, flange angle 70 degrees, friction 0.36), Sum Y "
+          "10 + P/3 kN (Prud'homme, P the static axle load in kN). Flange contact: a contact "
+          "angle above 30 degrees on any wheel. T gamma: creep force times creepage, the "
+          "energy dissipated in the contact per metre rolled (wear)."]
+    L += ["", "Software: " + ", ".join(f"{k} {v}" for k, v in m["software"].items()
+                                      if k != "platform")]
+    return [result.save(out / "safety.json"), md_.write(out / "safety.md", L)]

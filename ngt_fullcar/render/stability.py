@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..io import atomic_write_json
+from ..studies.base import finite
 from . import markdown as md_
 from .plots import figure, save
 
@@ -107,3 +109,80 @@ def write(result, out: str | Path, stem: str = "stability") -> list[Path]:
     """``<stem>.json``, ``<stem>.md`` and the figures in ``<stem>/``."""
     result.data["v_max_kmh"] = result.meta["v_max_kmh"]
     return md_.write_study(result, out, stem, stem, plots, page)
+
+
+def _nonlinear_plots(res: dict, folder: Path, command: str) -> list[Path]:
+    """The bifurcation diagram: the limit cycle's amplitude against the speed, with the
+    critical speeds."""
+    fig, ax = figure(figsize=(7.5, 4.5))
+    nl = res["nonlinear"]
+    if nl["limit_cycle"]:
+        v, a = np.asarray(nl["limit_cycle"]).T
+        ax.plot(v, a, "o-", ms=3, lw=1.2, label="run-down: wheelset amplitude")
+    for key, ls, lab in (("nonlinear", "-", "nonlinear critical speed"),
+                         ("linear_exudyn", "--", "linear (Exudyn's linearization)"),
+                         ("linear_equivalent_cone", ":", "linear (equivalent cone)")):
+        vk = res[key]["critical_speed_kmh"]
+        if vk is not None:
+            ax.axvline(vk, color="k", ls=ls, lw=1, label=f"{lab}: {vk:.0f} km/h")
+    ax.set_xlabel("speed [km/h]")
+    ax.set_ylabel("limit-cycle amplitude [mm]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"{res['vehicle']}, {res['profile']}, {res['creep']} creep, mu {res['friction']:g}",
+                 fontsize=9)
+    return [save(fig, folder / "bifurcation.png", command)]
+
+
+def _nonlinear_page(res: dict) -> str:
+    m = res["meta"]
+    L = [f"# Nonlinear hunting stability: {res['vehicle']}", "", md_.written_by(m["command"]), "",
+         f"Profile {res['profile']}, {res['creep']} creep, friction {res['friction']:g}; "
+         f"equivalent conicity {res['equivalent_conicity']:.3f}.", ""]
+    rows = [["nonlinear (run-down)", _f(res["nonlinear"]["critical_speed_kmh"]),
+             res["nonlinear"]["method"]],
+            ["linear, Exudyn's linearization", _f(res["linear_exudyn"]["critical_speed_kmh"]),
+             res["linear_exudyn"]["method"]],
+            ["linear, equivalent cone", _f(res["linear_equivalent_cone"]["critical_speed_kmh"]),
+             res["linear_equivalent_cone"]["method"]]]
+    L += md_.table(["method", "critical speed [km/h]", "how"], rows)
+    if res.get("plots"):
+        L += ["", "## Figures", ""] + [f"![{Path(p).stem}]({p})" for p in res["plots"]]
+    return "\n".join(L)
+
+
+def write_nonlinear(result, out: str | Path, stem: str = "stability") -> list[Path]:
+    """``<stem>.json`` (with ``nonlinear``), ``<stem>.md`` and ``<stem>/bifurcation.png``."""
+    return md_.write_study(result, out, stem, stem, _nonlinear_plots, _nonlinear_page)
+
+
+def write_nonlinear_set(results: dict, out: str | Path, command: str) -> list[Path]:
+    """``nonlinear_stability.json``/``.md`` over several cases ({name: result}) and each
+    case's page and bifurcation diagram (``nonlinear_<name>.md``, ``nonlinear_<name>/``)."""
+    out = Path(out)
+    files, rows = [], []
+    for name, res in results.items():
+        files += write_nonlinear(res, out, stem=f"nonlinear_{name}")
+        d = res.data
+        rows.append([name, d["vehicle"], d["profile"], d["creep"], f"{d['friction']:g}",
+                     f"{d['equivalent_conicity']:.3f}",
+                     _f(d["nonlinear"]["critical_speed_kmh"]),
+                     _f(d["linear_exudyn"]["critical_speed_kmh"]),
+                     _f(d["linear_equivalent_cone"]["critical_speed_kmh"])])
+    p = out / "nonlinear_stability.json"
+    atomic_write_json(p, finite({"kind": "nonlinear_stability_set", "meta": {"command": command},
+                                 "cases": {k: r.to_dict() for k, r in results.items()}}))
+    L = ["# Nonlinear hunting stability (run-down) against the linear critical speed", "",
+         md_.written_by(command), "",
+         "The car on ideal straight track starts at the top speed with every wheelset 5 mm "
+         "to the side and slows down at 2.5 (km/h)/s; the nonlinear critical speed is the "
+         "lowest speed at which it still sustains a limit cycle (docs/studies/stability.md). "
+         "Beside it the linear critical speeds of the same model: Exudyn's linearization at "
+         "the centred position, and the linear model with the equivalent cone at 3 mm.", ""]
+    L += md_.table(["case", "car", "profile", "creep", "friction", "equivalent conicity",
+                    "nonlinear [km/h]", "linear, Exudyn [km/h]", "linear, equivalent cone [km/h]"],
+                   rows)
+    L += ["", "Pages: " + ", ".join(f"[{k}](nonlinear_{k}.md)" for k in results)]
+    files.insert(0, md_.write(out / "nonlinear_stability.md", L))
+    files.insert(0, p)
+    return files

@@ -56,6 +56,16 @@ L_SLOPE_TRANSITION = 1200.0
 L_SLOPE = 2295.0
 #: total length of our Test Track 3 layout [m] (see the module docstring)
 TEST_TRACK_3_LENGTH = 13000.0
+#: the tight curve of the study's Test Track 2 (a conventional line, run at 100 km/h,
+#: thesis section 2.2: "curves with a radius of 600 m"); [A] the rest is ours: 150 mm of
+#: cant (0.30 m/s^2 uncompensated at 100 km/h), 100 m transitions, 1000 m of curve after
+#: 200 m of straight, 3000 m in all
+R_600 = 600.0
+CANT_600 = 0.150
+L_TRANSITION_600 = 100.0
+L_CURVE_600 = 1000.0
+L_INITIAL_600 = 200.0
+CURVE_600_LENGTH = 3000.0
 
 
 @dataclass(frozen=True)
@@ -254,7 +264,21 @@ def straight(length: float = TEST_TRACK_3_LENGTH) -> Layout:
                   [VerticalSection(0.0, float(length), "level")])
 
 
+def curve_600() -> Layout:
+    """The R 600 m curve of Test Track 2 (module constants; level)."""
+    k, u, T = 1.0 / R_600, CANT_600, L_TRANSITION_600
+    plan = _chain([
+        (L_INITIAL_600, "straight"),
+        (T, "transition (clothoid)", 0.0, k, 0.0, -u),
+        (L_CURVE_600, "curve left R 600", k, k, -u, -u),
+        (T, "transition (clothoid)", k, 0.0, -u, 0.0),
+    ], PlanSection)
+    end = plan[-1].start + plan[-1].length
+    plan = plan + (PlanSection(end, CURVE_600_LENGTH - end, "final straight"),)
+    return Layout("curve-r600", plan, [VerticalSection(0.0, CURVE_600_LENGTH, "level")])
+
+
 def layout(name: str) -> Layout:
     """The layout called ``name`` (one of :data:`ngt_fullcar.parameters.LAYOUT_NAMES`)."""
     check_choice("layout", name, LAYOUT_NAMES)
-    return test_track_3() if name == "test-track-3" else straight()
+    return {"test-track-3": test_track_3, "curve-r600": curve_600}.get(name, straight)()

@@ -113,6 +113,14 @@ class ContactBank:
     def compiled(self) -> bool:
         return self.lib is not None
 
+    def set_speed(self, speed: float) -> None:
+        """The running speed every wheelset's creepages take [m/s] (a run-down varies it)."""
+        for p in self.params:
+            p["speed"] = speed
+        if self.lib is not None:
+            for i in range(self.m):
+                self._p[i].speed = speed
+
     def evaluate(self) -> None:
         """``out`` and ``diag`` from ``q``, ``qd`` and ``u`` (the buffers)."""
         if self.lib is not None:
