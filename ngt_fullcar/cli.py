@@ -15,12 +15,13 @@ import sys
 
 from .commands import (bench_cmd, comfort_cmd, contact_cmd, design_cmd, fmu_cmd, optimize_cmd,
                        quarter_cmd, report_cmd, results_cmd, run_cmd, stability_cmd, sweep_cmd,
-                       table52_cmd, track_cmd)
+                       table52_cmd, track_cmd, yaw_cmd)
 from .errors import UserError
 
 #: the commands in the order of --help
-COMMANDS = (run_cmd, table52_cmd, sweep_cmd, stability_cmd, contact_cmd, optimize_cmd, report_cmd,
-            results_cmd, track_cmd, comfort_cmd, fmu_cmd, quarter_cmd, design_cmd, bench_cmd)
+COMMANDS = (run_cmd, table52_cmd, sweep_cmd, stability_cmd, yaw_cmd, contact_cmd, optimize_cmd,
+            report_cmd, results_cmd, track_cmd, comfort_cmd, fmu_cmd, quarter_cmd, design_cmd,
+            bench_cmd)
 
 EPILOG = """\
 examples:

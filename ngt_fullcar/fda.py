@@ -319,6 +319,65 @@ PRESETS: dict[str, FDAParams] = {
 }
 
 
+def alpha_for_damping(fda: FDAParams, c_target: float, omega: float, amplitude: float) -> float:
+    """The area ratio at which the FDA's equivalent damping is ``c_target``.
+
+    Solves 8/(3 pi) C_q(alpha) omega X = c_target (Eq. 2.43) for alpha at the FDA's wide
+    section A (the design method's "raise alpha until the damping suffices", with a
+    target damping instead of the equal-peak criterion). C_q grows as alpha^2, so the
+    root is unique.
+
+    Parameters
+    ----------
+    fda : FDAParams
+        The geometry (R, rho) whose alpha is sought (its own alpha is not used).
+    c_target : float
+        The equivalent viscous damping to reach [N s/m], > 0.
+    omega : float
+        Angular frequency of the harmonic stroke [rad/s], > 0.
+    amplitude : float
+        Stroke amplitude X of z_pi - z_c [m], > 0.
+
+    Returns
+    -------
+    float
+        alpha [-], > 1.
+    """
+    for name, val in (("c_target", c_target), ("omega", omega), ("amplitude", amplitude)):
+        check_positive(name, val)
+    cq_target = c_target / (8.0 / (3.0 * math.pi) * omega * amplitude)
+    a_ = 0.5 * fda.rho * fda.A
+    # C_q(alpha) = a_ alpha^2 (0.44 + (1 - 1/alpha)^2) = a_ (1.44 alpha^2 - 2 alpha + 1)
+    disc = 4.0 - 4.0 * 1.44 * (1.0 - cq_target / a_)
+    alpha = (2.0 + math.sqrt(max(disc, 0.0))) / (2.0 * 1.44)
+    return max(alpha, 1.0 + 1e-9)
+
+
+def yaw_presets(k_series: float, m_moving: float, c_target: float, omega: float,
+                amplitude: float) -> dict[str, FDAParams]:
+    """The yaw FDA designs (docs/model/yaw_fda.md), from the Table 5.1 geometry of case 5.
+
+    * ``yaw-case5``: case 5's FDA as it is (alpha 100, R 71 mm, S 0.73 m), its plunger
+      spring the yaw damper's rubber-joint stiffness ``k_series`` and its plunger the
+      damper's moving mass ``m_moving``: mostly an inerter (b = m_F alpha (alpha - 1)).
+    * ``yaw-matched``: the same, with alpha raised until the equivalent damping at the
+      stroke ``amplitude`` and ``omega`` equals the conventional damper's ``c_target``
+      (:func:`alpha_for_damping`).
+
+    Parameters
+    ----------
+    k_series, m_moving, c_target : float
+        The conventional yaw damper's series stiffness [N/m], moving mass [kg] and
+        damping [N s/m] per side.
+    omega, amplitude : float
+        Where the quadratic loss is linearized [rad/s], [m].
+    """
+    base = _table_5_1("case5").replace(k_pi=k_series, m_pi=m_moving)
+    return {"yaw-case5": base,
+            "yaw-matched": base.replace(alpha=alpha_for_damping(base, c_target, omega,
+                                                                amplitude))}
+
+
 def preset(name: str) -> FDAParams:
     """A named preset: ``case1`` .. ``case5`` (Table 5.1), or a quarter-car set."""
     check_choice("fda preset", name, PRESETS)

@@ -35,13 +35,14 @@ Sources
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 from . import reference
 from .constants import G_ACC, KMH
 from .errors import ParameterError
-from .fda import FDAParams
+from .fda import FDAParams, yaw_presets
 from .paramtools import (Params, check, check_choice, check_finite, check_nonnegative,
                          check_positive, read_toml)
 
@@ -151,6 +152,10 @@ class VehicleParams(Params):
 
 #: the interpretations of the car: the study's vertical model, or the car in 3-D
 MODELS = ("vertical", "3d")
+#: the yaw dampers per side: conventional, the yaw FDA instead, or both in parallel
+YAW_DAMPERS = ("conventional", "fda", "fda+conventional")
+#: the lateral secondary dampers per side (as YAW_DAMPERS)
+LATERAL_DAMPERS = YAW_DAMPERS
 
 
 @dataclass(frozen=True)
@@ -229,6 +234,19 @@ class LateralParams(Params):
     yaw_damper_semi_width: float = 1.35
     #: height of the yaw dampers [m]; [A] the secondary lateral seat
     z_yaw_damper: float = 0.7585
+    #: the yaw damper per side, one of YAW_DAMPERS: the conventional damper, the yaw FDA
+    #: (``[yaw_fda]``) in its place, or both in parallel (docs/model/yaw_fda.md)
+    yaw_damper: str = "conventional"
+    #: the lateral secondary damper per side, one of LATERAL_DAMPERS: the conventional
+    #: damper (c_sy), the lateral FDA (``[lateral_fda]``) in its place, or both
+    lateral_damper: str = "conventional"
+    #: stroke amplitude at which the linear model takes the yaw and lateral FDAs' quadratic
+    #: loss as equivalent damping 8/(3 pi) C_q omega X [m]; [A] 1 mm: about 0.7 mrad of
+    #: bogie yaw at the yaw damper's 1.35 m, the onset of a hunting limit cycle
+    fda_linear_amplitude: float = 1.0e-3
+    #: the frequency of that linearization [Hz]; [A] 5 Hz, the bogie's hunting frequency
+    #: near the critical speed (4.5-7 Hz in results/lateral/stability.md)
+    fda_linear_frequency: float = 5.0
     #: lateral clearance of the secondary bump stop [m]; [A] 40 mm
     bump_stop_gap: float = 0.04
     #: bump-stop stiffness beyond the clearance [N/m]; [A] 2 MN/m
@@ -254,12 +272,46 @@ class LateralParams(Params):
             check_nonnegative(name, getattr(self, name))
         check(isinstance(self.n_yd, int) and 0 <= self.n_yd <= 4, "n_yd", self.n_yd,
               "an integer in [0, 4]")
+        check_choice("yaw_damper", self.yaw_damper, YAW_DAMPERS)
+        check_choice("lateral_damper", self.lateral_damper, LATERAL_DAMPERS)
+        check_positive("fda_linear_amplitude", self.fda_linear_amplitude)
+        check_positive("fda_linear_frequency", self.fda_linear_frequency)
         check(self.c_yd == 0 or (self.k_yd > 0 and self.m_yd > 0), "k_yd", self.k_yd,
               "> 0 with m_yd > 0 when c_yd > 0 (a yaw damper has a series stiffness)")
 
     @property
     def three_d(self) -> bool:
         return self.model == "3d"
+
+    @property
+    def has_yaw_fda(self) -> bool:
+        """The car in 3-D with a yaw FDA per side."""
+        return self.three_d and self.yaw_damper != "conventional"
+
+    @property
+    def has_lateral_fda(self) -> bool:
+        """The car in 3-D with a lateral FDA per side."""
+        return self.three_d and self.lateral_damper != "conventional"
+
+    @property
+    def has_conventional_yaw_damper(self) -> bool:
+        return self.yaw_damper != "fda" and self.c_yd > 0
+
+    @property
+    def fda_linear_omega(self) -> float:
+        """2 pi fda_linear_frequency [rad/s]."""
+        return 2.0 * math.pi * self.fda_linear_frequency
+
+
+_LT = LateralParams()
+#: the yaw FDA designs of docs/model/yaw_fda.md, from case 5's geometry and the
+#: conventional yaw damper's series stiffness, moving mass and damping
+YAW_FDA_PRESETS = yaw_presets(_LT.k_yd, _LT.m_yd, _LT.c_yd, _LT.fda_linear_omega,
+                              _LT.fda_linear_amplitude)
+#: the lateral FDA: case 5's geometry, alpha matched to the lateral damper's c_sy at the
+#: same amplitude and frequency, its plunger spring the damper's rubber joints [A] 10 MN/m
+LATERAL_FDA_PRESET = yaw_presets(10e6, _LT.m_yd, _LT.c_sy, _LT.fda_linear_omega,
+                                 _LT.fda_linear_amplitude)["yaw-matched"]
 
 
 PROFILES = ("conical", "s1002-60e1")
@@ -673,6 +725,16 @@ class ModelParams(Params):
     carbody: CarbodyParams = field(default_factory=CarbodyParams)
     lateral: LateralParams = field(default_factory=LateralParams)
     wheelrail: WheelRailParams = field(default_factory=WheelRailParams)
+    #: the yaw FDA per side (lateral.yaw_damper "fda" or "fda+conventional")
+    yaw_fda: FDAParams = field(default_factory=lambda: YAW_FDA_PRESETS["yaw-matched"])
+    #: the lateral FDA per side (lateral.lateral_damper "fda" or "fda+conventional")
+    lateral_fda: FDAParams = field(default_factory=lambda: LATERAL_FDA_PRESET)
+
+    @property
+    def has_fda(self) -> bool:
+        """Any FDA in the car: at the secondary points, in the yaw or the lateral path."""
+        return (self.fda is not None or self.lateral.has_yaw_fda
+                or self.lateral.has_lateral_fda)
 
     def validate(self) -> None:
         # checks across sections, before any computing (each names the parameter to change)
@@ -694,6 +756,20 @@ class ModelParams(Params):
             raise ParameterError("fda.controller = 'external' is not allowed in a run: it takes "
                                  "alpha from outside through the FMU input alpha_cmd_in (Simpack, "
                                  "Dymola); runs use passive, skyhook or adaptive")
+        for nm, on in (("yaw_damper", self.lateral.yaw_damper), ("lateral_damper",
+                                                                  self.lateral.lateral_damper)):
+            if on != "conventional" and not self.lateral.three_d:
+                raise ParameterError(f"lateral.{nm} = {on!r} is not allowed with lateral.model "
+                                     "= 'vertical': the yaw and lateral FDAs need --model 3d")
+        if (self.fda is not None and self.fda.variant == "active"
+                and (self.lateral.has_yaw_fda or self.lateral.has_lateral_fda)):
+            raise ParameterError("fda.variant = 'active' is not allowed with a yaw or lateral "
+                                 "FDA: the controlled cross-section runs with lateral.yaw_damper "
+                                 "and lateral.lateral_damper 'conventional'")
+        for nm in ("yaw_fda", "lateral_fda"):
+            f = getattr(self, nm)
+            check(f.variant != "active", f"{nm}.variant", f.variant,
+                  "'passive' or 'orifice' (a controlled cross-section is for the secondary FDA)")
         if self.lateral.three_d and self.carbody.flexible:
             raise ParameterError("carbody.model = 'flexible' is not allowed with lateral.model = "
                                  "'3d': the car in 3-D has a rigid car body")

@@ -32,10 +32,12 @@ from .render import contact as r_contact
 from .render import stability as r_stab
 from .render import lateral as r_lat
 from .render import table52 as r_t52
+from .render import yaw_fda as r_yaw
 from .runner import Cache, Runner, check_key, check_writable
 from .studies import (band_sensitivity, contact_geometry, design_method, fda_variants,
                       flexible_sensitivity, fmu_vs_native, lateral_ride, nonlinear_stability,
-                      optimization, quarter_car, running_safety, sensitivity, stability, table52)
+                      optimization, quarter_car, running_safety, sensitivity, stability, table52,
+                      yaw_fda)
 from .studies.base import Result
 
 
@@ -213,6 +215,12 @@ def step_safety(ctx: Context) -> list[Path]:
     return r_lat.write_safety(running_safety.compute(cfg, ctx.runner), ctx.out / "lateral")
 
 
+def step_yaw_fda(ctx: Context) -> list[Path]:
+    cfg = (yaw_fda.quick_config(ctx.command) if ctx.quick
+           else yaw_fda.YawStudyConfig(command=ctx.command))
+    return r_yaw.write(yaw_fda.compute(cfg, ctx.runner), ctx.out / "yaw_fda")
+
+
 def step_contact(ctx: Context) -> list[Path]:
     cfg = contact_geometry.ContactConfig(command=ctx.command)
     return r_contact.write(contact_geometry.compute(cfg), ctx.out / "lateral" / "contact_s1002_60e1")
@@ -238,6 +246,7 @@ STEPS: list[tuple[str, str, Callable]] = [
     ("lateral_nonlinear", "lateral/nonlinear_stability.md/.json, lateral/nonlinear_*",
      step_lateral_nonlinear),
     ("safety", "lateral/safety.md/.json", step_safety),
+    ("yaw_fda", "yaw_fda/ (yaw_fda.md/.json, yaw_fda/critical_speed.png)", step_yaw_fda),
     ("bench", "bench.json", step_bench),
 ]
 STEP_NAMES = tuple(s[0] for s in STEPS)
@@ -251,7 +260,7 @@ STEP_JSON = {"quarter": "quarter_car_tables.json", "design": "design_method.json
              "lateral_stability": "lateral/stability.json", "lateral_ride": "lateral/ride.json",
              "contact": "lateral/contact_s1002_60e1/contact.json",
              "lateral_nonlinear": "lateral/nonlinear_stability.json",
-             "safety": "lateral/safety.json",
+             "safety": "lateral/safety.json", "yaw_fda": "yaw_fda/yaw_fda.json",
              "bench": "bench.json"}
 
 

@@ -39,7 +39,8 @@ from .constants import G_ACC, KMH, POSITIONS, TABLE_POSITION
 from .errors import SimulationError, UserError
 from .io import atomic_save_npz, atomic_write_json, read_json
 from .model._exu import InputFeeder, simulation_settings
-from .model.fullcar import build_full_car, build_vehicle
+from .model.elements.fda import split_groups as split_fda_groups
+from .model.fullcar import build_full_car, build_vehicle, passive_fda_mode
 from .parameters import ModelParams, output_period
 from .spec import RunSpec
 from .track import RailInputs
@@ -358,6 +359,7 @@ def run(spec: RunSpec, *, progress: bool = False, keep_series: bool = True,
         series = model.series(exc, inputs)
         for task in tasks:
             series.update(task.series(series["t"]))
+        split_fda_groups(series, model)
         check_finite(series)
         it = mbs.sys["dynamicSolver"].it
         steps = max(1, it.currentStepIndex - 1)
@@ -589,7 +591,7 @@ def ideal_track_response(veh, params: ModelParams, duration: float, y0: float = 
     sol = params.solver
     h = step or sol.step
     n_steps = int(round(duration / h))
-    model = build_vehicle(veh, params, "none")
+    model = build_vehicle(veh, params, passive_fda_mode(veh))
     try:
         mbs = model.mbs
         names = model.input_names()
@@ -739,6 +741,16 @@ def summarize(series: dict, spec: RunSpec, wall: float, fade: float,
                                        "mean_net_per_fda": float(np.mean(pw)),
                                        "peak_abs": float(np.abs(pw).max())}
     out["fda_params"] = fda.to_dict() if fda else None
+    for grp in ("yaw", "lateral"):
+        if f"{grp}_fda_s_rel" in series:
+            f_ = getattr(params, f"{grp}_fda")
+            s_rel = series[f"{grp}_fda_s_rel"][mask]
+            force = series[f"{grp}_fda_plunger_force"][mask]
+            out[f"{grp}_fda"] = {"max_s_rel_m": float(np.abs(s_rel).max()),
+                                 "rms_s_rel_m": float(np.sqrt(np.mean(s_rel ** 2))),
+                                 "max_plunger_force_N": float(np.abs(force).max()),
+                                 "stroke_margin_m": float(f_.stroke / 2 - np.abs(s_rel).max()),
+                                 "params": f_.to_dict()}
     out["wall_time_s"] = wall
     out["wall_time_per_simulated_s"] = wall / run_s.duration
     out["software"] = software_versions()

@@ -92,7 +92,8 @@ class RunSpec:
         Label of the run: ``baseline``, ``case1`` .. ``case5`` (their preset FDA, possibly
         modified) or any other name for a custom FDA.
     fda_mode : {"none", "native", "fmu"}
-        How the FDA enters; "none" exactly when ``params.fda`` is None.
+        How the FDAs enter; "none" exactly when the car has none (``params.has_fda``:
+        ``params.fda`` None and no yaw or lateral FDA).
     fmu : str, optional
         The FMU file for ``fda_mode="fmu"``; None uses ours (built when stale).
     """
@@ -106,10 +107,10 @@ class RunSpec:
         if not isinstance(self.params, ModelParams):
             raise ParameterError(f"params must be ModelParams, not {type(self.params).__name__}")
         check_choice("fda", self.fda_mode, FDA_MODES)
-        if self.params.fda is None and self.fda_mode != "none":
+        if not self.params.has_fda and self.fda_mode != "none":
             raise ParameterError(f"case {self.case!r} has no FDA: --fda must be none, "
                                  f"not {self.fda_mode}")
-        if self.params.fda is not None and self.fda_mode == "none":
+        if self.params.has_fda and self.fda_mode == "none":
             raise ParameterError(f"case {self.case!r} has an FDA: --fda must be native or fmu, "
                                  "not none")
         if self.fmu is not None and self.fda_mode != "fmu":
@@ -129,7 +130,10 @@ class RunSpec:
         case = normalize_case(case)
         params = params or ModelParams()
         if case == "baseline":
-            return cls(params.replace(fda=None), case, "none", None)
+            p = params.replace(fda=None)
+            if p.has_fda:   # a yaw or lateral FDA in the baseline car
+                return cls(p, case, fda_mode, None if fmu is None else str(fmu))
+            return cls(p, case, "none", None)
         return cls(params.replace(fda=fda if fda is not None else preset(case)), case,
                    fda_mode, None if fmu is None else str(fmu))
 
@@ -199,14 +203,27 @@ def build_spec(case: str | int = "baseline", fda_mode: str = "native", *,
     """
     case = normalize_case(case)
     params = (base or ModelParams()).replace(fda=None if case == "baseline" else preset(case))
-    if toml:
-        params = load_toml("<tables>", params, data=toml)
     if flags and case == "baseline" and flags.get("fda"):
         key, val = next(iter(flags["fda"].items()))
         raise ParameterError(f"fda.{key} = {val!r} is not allowed for the baseline: it needs a "
                              "case with an FDA (1..5)")
-    if flags:
+    if toml:
+        # file and flags in one step, the flags winning: the checks across tables (a yaw
+        # FDA in the file, --model 3d on the command line) see both
+        params = load_toml("<tables>", params, data=_merged(toml, flags or {}))
+    elif flags:
         params = ModelParams.from_dict(flags, params)
-    if case == "baseline":
+    if case == "baseline" and not params.has_fda:
         return RunSpec(params, case, "none", None)
     return RunSpec(params, case, fda_mode, None if fmu is None else str(fmu))
+
+
+def _merged(tables: dict, flags: dict) -> dict:
+    """``tables`` with the nested ``flags`` on top (a flag's value wins)."""
+    out = dict(tables)
+    for sec, vals in flags.items():
+        if isinstance(vals, dict) and isinstance(out.get(sec), dict):
+            out[sec] = {**out[sec], **vals}
+        else:
+            out[sec] = vals
+    return out

@@ -14,7 +14,8 @@ import sys
 from ..constants import KMH
 from ..errors import ParameterError
 from ..model.fda_fmu import check_fmu
-from ..parameters import CREEP_LAWS, PROFILES, VEHICLES, ModelParams
+from ..parameters import (CREEP_LAWS, LATERAL_DAMPERS, PROFILES, VEHICLES, YAW_DAMPERS,
+                          ModelParams)
 from ..paramtools import read_toml
 from ..spec import RunSpec, build_spec
 
@@ -28,9 +29,11 @@ RUN_FLAGS = {"speed_kmh": ("run", "speed", 1 / KMH), "duration_s": ("run", "dura
              "carbody": ("carbody", "model", None), "bending_hz": ("carbody", "bending_hz", 1.0),
              "model": ("lateral", "model", None), "profile": ("wheelrail", "profile", None),
              "conicity": ("wheelrail", "conicity", None), "creep": ("wheelrail", "creep", None),
-             "friction": ("wheelrail", "friction", None)}
+             "friction": ("wheelrail", "friction", None),
+             "yaw_damper": ("lateral", "yaw_damper", None),
+             "lateral_damper": ("lateral", "lateral_damper", None)}
 #: the flags that only the car in 3-D takes
-THREE_D_FLAGS = ("profile", "conicity", "creep", "friction")
+THREE_D_FLAGS = ("profile", "conicity", "creep", "friction", "yaw_damper", "lateral_damper")
 #: parameter path -> the flag that sets it, to name the flag in error messages
 FLAG_OF = {f"{sec}.{field}": "--" + flag.replace("_", "-")
            for flag, (sec, field, _) in RUN_FLAGS.items()}
@@ -80,6 +83,7 @@ def add_run_options(p: argparse.ArgumentParser, seed: bool = True) -> None:
                    help="creep law of --model 3d (default linear: Kalker)")
     m.add_argument("--friction", type=float, default=None,
                    help="coefficient of friction, in (0, 1] (default 0.4 dry; 0.2 wet)")
+    add_damper_options(m)
     g = p.add_argument_group("FDA variants (docs/model/fda_variants.md; also [fda] in TOML)")
     g.add_argument("--variant", choices=("passive", "orifice", "active"), default=None,
                    help="passive: the study's FDA (default); orifice: with an orifice of "
@@ -90,6 +94,17 @@ def add_run_options(p: argparse.ArgumentParser, seed: bool = True) -> None:
                         "stroke amplitude)")
     g.add_argument("--orifice-d-mm", type=float, default=None,
                    help="orifice diameter [mm] of --variant orifice (at most the channel's)")
+
+
+def add_damper_options(p) -> None:
+    """``--yaw-damper`` and ``--lateral-damper`` (the car in 3-D)."""
+    p.add_argument("--yaw-damper", choices=YAW_DAMPERS, default=None,
+                   help="the yaw damper per side: conventional (default), fda (the yaw FDA of "
+                        "[yaw_fda] in its place) or fda+conventional (both); "
+                        "docs/model/yaw_fda.md")
+    p.add_argument("--lateral-damper", choices=LATERAL_DAMPERS, default=None,
+                   help="the lateral secondary damper per side: conventional (default), fda "
+                        "([lateral_fda]) or fda+conventional")
 
 
 def flags_from_args(args) -> dict:

@@ -9,7 +9,7 @@ from ..parameters import CREEP_LAWS, MAX_SPEED_KMH, PROFILES, VEHICLES
 from ..render import stability as r_stab
 from ..runner import check_writable
 from ..studies import nonlinear_stability, stability
-from .common import command_line, toml_from_args
+from .common import add_damper_options, command_line, toml_from_args
 
 HELP = """\
 The hunting stability of the car in 3-D: its linear critical speed from the eigenvalues
@@ -22,10 +22,14 @@ Several conicities (--conicity 0.05 0.1 0.2 0.3) give the critical speed against
 conicity. The car: --vehicle ngt (the study's car, lateral data from a sourced
 composite: docs/model/lateral.md) or mb1 (the Manchester benchmark vehicle 1);
 --params FILE.toml overrides any table, [lateral] and [wheelrail] too.
+--yaw-damper fda puts the yaw FDA ([yaw_fda]) in the yaw damper's place: the linear model
+takes its quadratic loss as an equivalent damping at a stated stroke amplitude (written
+into stability.json parameters as b_yd, c_yd, k_yd); --nonlinear has the loss itself.
 
 examples:
   ngt-fullcar stability --vehicle mb1 --conicity 0.2 --time-domain --out out/stab
   ngt-fullcar stability --conicity 0.05 0.1 0.2 0.3 0.4 --out out/ngt
+  ngt-fullcar stability --yaw-damper fda --conicity 0.05 0.2 0.4 --out out/yaw
 """
 
 
@@ -53,8 +57,10 @@ def register(sub) -> None:
                    help="also the time-domain method (Exudyn runs, about 1-2 s each)")
     p.add_argument("--v-max-kmh", type=float, default=MAX_SPEED_KMH,
                    help=f"top of the speed scan [km/h] (default {MAX_SPEED_KMH:g})")
+    add_damper_options(p)
     p.add_argument("--params", metavar="FILE.toml", default=None,
-                   help="parameter overrides (any table; the vehicle preset comes first)")
+                   help="parameter overrides (any table, e.g. [yaw_fda]; the vehicle preset "
+                        "comes first)")
     p.add_argument("--out", default="out/stability", metavar="DIR",
                    help="output folder (default out/stability)")
     p.set_defaults(func=main)
@@ -62,6 +68,11 @@ def register(sub) -> None:
 
 def main(args) -> int:
     toml = toml_from_args(args)
+    dampers = {k: v for k, v in (("yaw_damper", args.yaw_damper),
+                                 ("lateral_damper", args.lateral_damper)) if v is not None}
+    if dampers:
+        toml = dict(toml or {})
+        toml["lateral"] = {**toml.get("lateral", {}), **dampers}
     if args.nonlinear:
         return _nonlinear(args, toml)
     if args.profile != "conical":

@@ -461,6 +461,7 @@ def assemble(veh: Vehicle, c_fda: CFda = 0.0, speed: float | None = None) -> Lin
     """
     asm = _Assembly(veh)
     fdas = veh.of_kind(FdaElement)
+    sec_fdas = [e for e in fdas if e.c_linear is None]
     tracks = veh.of_kind(TrackModelB)
     track_dofs = {}
     for t in tracks:
@@ -538,8 +539,13 @@ def assemble(veh: Vehicle, c_fda: CFda = 0.0, speed: float | None = None) -> Lin
             G = np.vstack([g_c, e_pi])                 # [z_c(point), z_pi]
             asm.M += G.T @ e.fda.M_total @ G
             asm.K += e.fda.k_pi * np.outer(e_pi - g_b, e_pi - g_b)
-            asm.D += np.outer(e_pi - g_c, e_pi - g_c)
+            if e.c_linear is None:      # the secondary FDAs: c_fda(omega) of the analysis
+                asm.D += np.outer(e_pi - g_c, e_pi - g_c)
+            else:                       # yaw, lateral: linearized at its stated amplitude
+                asm.C += e.c_linear * np.outer(e_pi - g_c, e_pi - g_c)
             outputs[f"fda_rel_{e.tag}"] = Output(e_pi - g_c, zero_u.copy())
+            outputs[f"fda_force_{e.tag}"] = Output(-e.fda.k_pi * (e_pi - g_b), zero_u.copy(),
+                                                   unit="N")
         elif isinstance(e, WheelRailContact):
             inp = veh.inputs[inputs[e.input]]
             k_in = inputs[e.input]
@@ -595,7 +601,7 @@ def assemble(veh: Vehicle, c_fda: CFda = 0.0, speed: float | None = None) -> Lin
     name = veh.name + (" (flexible car body)" if flexible else "")
     return LinearSystem(asm.M, asm.C, asm.K, asm.names, asm.groups, names, input_x, input_side,
                         asm.B_u, asm.B_v, np.zeros((n, n_in)), asm.D, c_fda=c_fda,
-                        outputs=outputs, gravity=asm.grav, fda=fdas[0].fda if fdas else None,
+                        outputs=outputs, gravity=asm.grav, fda=sec_fdas[0].fda if sec_fdas else None,
                         name=name, input_kind=kinds)
 
 

@@ -243,7 +243,8 @@ class FmuCoupling:
         Car-side and bogie-side point of each FDA.
     var_names : list of (str, str)
         The load variables of :func:`add_fmu_loads`, in the same order.
-    fda : FDAParams
+    fda : FDAParams or list of FDAParams
+        The FDA of every point (one for all, or one per point).
     fmu_path : path or None (ours)
     step : float
         Exudyn step = communication step [s].
@@ -253,14 +254,16 @@ class FmuCoupling:
         Use the compiled helper (False: the Python loop, the reference).
     """
 
-    def __init__(self, mbs, points, var_names, fda: FDAParams, fmu_path: str | Path | None,
+    def __init__(self, mbs, points, var_names, fda: FDAParams | list, fmu_path: str | Path | None,
                  step: float, n_steps: int | None = None, use_c: bool = True):
         self.mbs = mbs
         self.points = list(points)
         self.h = step
-        self.fda = fda
         self.n = len(self.points)
-        self.bank = FDAFmuBank(fmu_path, [fda] * self.n)
+        fdas = list(fda) if isinstance(fda, (list, tuple)) else [fda] * self.n
+        fda = fdas[0]
+        self.fda = fda
+        self.bank = FDAFmuBank(fmu_path, fdas)
         self.fmu_path = self.bank.fmu_path
         self.var_names = var_names
         self.use_c = use_c
@@ -290,7 +293,8 @@ class FmuCoupling:
                         AttachmentPoint(model.nodes[pt["bogie_body"]], pt["bogie_local"][0],
                                         pt["bogie_local"][1], pz=pt["bogie_local"][2], axis=ax,
                                         full=full)))
-        return cls(model.mbs, pts, model.fmu_vars, fda, fmu_path, step, n_steps)
+        fdas = [pt.get("fda", fda) for pt in model.fda_points]
+        return cls(model.mbs, pts, model.fmu_vars, fdas, fmu_path, step, n_steps)
 
     def _state(self):
         sd = self.mbs.systemData

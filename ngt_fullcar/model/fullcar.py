@@ -551,7 +551,14 @@ def build_full_car(params: ModelParams, fda_mode: str = "none",
     symbolic : bool
         Symbolic (C++) user functions, or Python callbacks (debugging, comparison).
     """
-    if fda_mode != "none" and params.fda is None:
-        raise ValueError(f"fda_mode {fda_mode!r} needs params.fda")
+    if fda_mode != "none" and not params.has_fda:
+        raise ValueError(f"fda_mode {fda_mode!r} needs an FDA in params")
     veh = describe(params if fda_mode != "none" else params.replace(fda=None))
     return build_vehicle(veh, params, fda_mode, symbolic)
+
+
+def passive_fda_mode(veh) -> str:
+    """``native`` if the description has a yaw or lateral FDA (passive: no step work), else
+    ``none``: the fda_mode of a free response on ideal track and of a linearization."""
+    return ("native" if any(isinstance(e, fda_elements.FdaElement) and e.group != "secondary"
+                            for e in veh.elements) else "none")

@@ -35,7 +35,7 @@ from scipy.optimize import brentq
 
 from ..constants import KMH
 from ..errors import ParameterError, SimulationError
-from ..model.fullcar import build_vehicle
+from ..model.fullcar import build_vehicle, passive_fda_mode
 from ..parameters import MAX_SPEED_KMH, VEHICLES, ModelParams
 from ..paramtools import check_choice
 from ..profiles.dynamic import cone_tables
@@ -180,7 +180,7 @@ def exudyn_linear(p: ModelParams, v_lo: float, v_hi: float, n: int = 12, tol: fl
     stable over the range), from the largest real part of its eigenvalues below
     :data:`MAX_HUNTING_HZ` over ``n`` speeds from v_lo to v_hi, refined by Brent's method."""
     veh = _profile_description(p)
-    model = build_vehicle(veh, p, "none")
+    model = build_vehicle(veh, p, passive_fda_mode(veh))
     try:
         bank = model.contact_bank
 

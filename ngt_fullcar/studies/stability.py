@@ -84,7 +84,7 @@ class StabilityConfig:
 def vehicle_params(cfg: StabilityConfig, conicity: float) -> ModelParams:
     """The car in 3-D of the preset (with the overrides) at ``conicity``."""
     vp, lp = VEHICLES[cfg.vehicle]
-    base = ModelParams(vehicle=vp, lateral=lp)
+    base = ModelParams(vehicle=vp, lateral=lp.replace(model="3d"))
     if cfg.overrides:
         base = ModelParams.from_dict(cfg.overrides, base)
     return base.replace(lateral=base.lateral.replace(model="3d"),
@@ -145,7 +145,7 @@ def stability_parameters(p: ModelParams) -> dict:
     """The car's data by the names of the stability literature (SI, heights above the rail)."""
     v, lt, wr = p.vehicle, p.lateral, p.wheelrail
     zp = lt.z_primary_lateral if lt.z_primary_lateral is not None else v.wheel_radius
-    return {
+    out = {
         "m_c": v.m_carbody, "I_cx": v.i_carbody_roll,
         "I_cz": lt.i_carbody_yaw if lt.i_carbody_yaw is not None else v.i_carbody_pitch,
         "m_b": v.m_bogie, "I_bx": v.i_bogie_roll, "I_bz": lt.i_bogie_yaw,
@@ -160,7 +160,34 @@ def stability_parameters(p: ModelParams) -> dict:
         "c_sx": lt.c_sx, "c_sy": lt.c_sy, "c_sz": v.c_secondary, "k_arb": lt.k_arb,
         "c_yd": lt.c_yd, "k_yd": lt.k_yd if lt.k_yd > 0 else None, "n_yd": lt.n_yd,
         "lam": wr.conicity, "E": wr.E, "nu": wr.nu, "R_ry": wr.rail_crown_radius,
-        "spin": wr.spin}
+        "spin": wr.spin, "yaw_damper": lt.yaw_damper, "lateral_damper": lt.lateral_damper}
+    if not lt.has_conventional_yaw_damper:
+        out.update(c_yd=0.0, k_yd=None)
+    if lt.has_yaw_fda:
+        out.update(yaw_fda_linearization(p.yaw_fda, lt, "yd",
+                                         lt.c_yd if lt.has_conventional_yaw_damper else 0.0))
+    if lt.has_lateral_fda:
+        out.update(yaw_fda_linearization(p.lateral_fda, lt, "ld",
+                                         lt.c_sy if lt.lateral_damper != "fda" else 0.0))
+    return out
+
+
+def yaw_fda_linearization(fda, lt, suffix: str, c_parallel: float) -> dict:
+    """A yaw (``suffix`` yd) or lateral (ld) FDA as the linear model takes it, per side:
+    the inertance b (kg) between frame and plunger, the equivalent damping c of the
+    quadratic loss and its series stiffness k, and where the loss was linearized. With a
+    conventional damper in parallel (``c_parallel``), c is the sum and ``c_fda_<suffix>``
+    the FDA's share. M_f is b [[1, -1], [-1, 1]] plus the masses ``m_<suffix>`` on the
+    plunger (m_pi + m_F alpha (1 + 2 beta)) and ``m_car_<suffix>`` on the frame
+    (m_F (1 - alpha), negative: the fluid's lever)."""
+    c_fda = float(fda.equivalent_damping(lt.fda_linear_omega, lt.fda_linear_amplitude))
+    return {f"b_{suffix}": fda.inerter_constant, f"c_{suffix}": c_fda + c_parallel,
+            f"c_fda_{suffix}": c_fda, f"k_{suffix}": fda.k_pi,
+            f"m_{suffix}": fda.plunger_effective_mass - fda.inerter_constant,
+            f"m_car_{suffix}": fda.m_F * (1.0 - fda.alpha),
+            f"{suffix}_linearization": {"stroke_amplitude_m": lt.fda_linear_amplitude,
+                                        "frequency_hz": lt.fda_linear_frequency,
+                                        "law": "c = 8/(3 pi) C_q omega X"}}
 
 
 def compute(cfg: StabilityConfig) -> Result:

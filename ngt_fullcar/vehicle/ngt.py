@@ -226,14 +226,22 @@ def describe_3d(params: ModelParams) -> Vehicle:
             k += 1
             hu = pt(f"sech_{tag}_car", "carbody", (xb, sy * bs, lt.z_secondary_lateral - zc))
             hl = pt(f"sech_{tag}_bogie", bo, (0.0, sy * bs, lt.z_secondary_lateral - zb))
+            c_sy = 0.0 if lt.lateral_damper == "fda" else lt.c_sy
             elements.append(SpringDamper(f"sech_{tag}", hl, hu, (lt.k_sx, lt.k_sy, 0.0),
-                                         (lt.c_sx, lt.c_sy, 0.0), 0.0, "secondary lateral"))
-            if lt.c_yd > 0:
+                                         (lt.c_sx, c_sy, 0.0), 0.0, "secondary lateral"))
+            if lt.has_lateral_fda:
+                elements.append(_path_fda("lateral", tag, hu, hl, params.lateral_fda, lt,
+                                          (0.0, 1.0, 0.0)))
+            if lt.has_conventional_yaw_damper or lt.has_yaw_fda:
                 du = pt(f"yd_{tag}_car", "carbody",
                         (xb, sy * lt.yaw_damper_semi_width, lt.z_yaw_damper - zc))
                 dl = pt(f"yd_{tag}_bogie", bo,
                         (0.0, sy * lt.yaw_damper_semi_width, lt.z_yaw_damper - zb))
+            if lt.has_conventional_yaw_damper:
                 elements.append(YawDamper(f"yd_{tag}", dl, du, lt.k_yd, lt.c_yd, lt.m_yd))
+            if lt.has_yaw_fda:
+                elements.append(_path_fda("yaw", tag, du, dl, params.yaw_fda, lt,
+                                          (1.0, 0.0, 0.0)))
         if lt.k_arb > 0:
             elements.append(AntiRollBar(f"arb_{j}", bo, "carbody", lt.k_arb))
         if lt.k_bump_stop > 0:
@@ -285,6 +293,16 @@ def describe_3d(params: ModelParams) -> Vehicle:
         meta.update(contact_tables=tables, equivalent_conicity=lam_e)
     return Vehicle(v.name, "3d", tuple(bodies), tuple(parts.points), tuple(elements), tuple(inputs),
                    tuple(sensors), along, zf, meta, tuple(track_inputs), params.run.speed)
+
+
+def _path_fda(group: str, tag: str, car: str, bogie: str, fda, lt, axis) -> FdaElement:
+    """The yaw or lateral FDA of one side: its frame on the car body, its plunger spring
+    (the damper's rubber joints) to the bogie frame, along ``axis``; the linear model takes
+    its quadratic loss as 8/(3 pi) C_q omega X at lateral.fda_linear_amplitude and
+    fda_linear_frequency."""
+    c_lin = float(fda.equivalent_damping(lt.fda_linear_omega, lt.fda_linear_amplitude))
+    prefix = "yfda" if group == "yaw" else "lfda"
+    return FdaElement(f"{prefix}_{tag}", f"{group}_{tag}", car, bogie, fda, axis, group, c_lin)
 
 
 def contact_tables(params: ModelParams, load: float):

@@ -32,6 +32,8 @@ def axis_index(e: FdaElement) -> int:
 
 def build(ctx: BuildContext, e: FdaElement) -> None:
     axis = axis_index(e)
+    if ctx.fda_mode == "none" and e.group != "secondary":
+        raise ValueError(f"{e.name}: a {e.group} FDA needs fda_mode 'native' or 'fmu'")
     if axis != 2 and ctx.veh.model != "3d":
         raise NotImplementedError(f"{e.name}: the vertical model takes vertical FDAs only")
     pt = {"name": e.name, "car_local": ctx.local(e.car), "car_global": ctx.global_point(e.car),
@@ -39,7 +41,7 @@ def build(ctx: BuildContext, e: FdaElement) -> None:
           "bogie_global": ctx.global_point(e.bogie), "car_marker": ctx.marker(e.car),
           "bogie_marker": ctx.marker(e.bogie), "car_modal_row": ctx.modal_row(e.car),
           "car_static_offset": ctx.static_offset(e.car), "fda": e.fda, "axis": axis,
-          "full": ctx.veh.model == "3d"}
+          "full": ctx.veh.model == "3d", "group": e.group}
     if axis == 2:
         car_row, bogie_row = ctx.row(e.car), ctx.row(e.bogie)
     else:
@@ -111,12 +113,38 @@ def tasks(model, fmu, step: float, n_steps: int, symbolic: bool) -> list[StepTas
     pts = model.fda_points
     if not pts:
         return []
-    fda = pts[0]["fda"]
     if model.fda_mode == "fmu":
-        return [_DriverTask(FmuCoupling.for_full_car(model, fda, fmu, step, n_steps), False)]
+        return [_DriverTask(FmuCoupling.for_full_car(model, pts[0]["fda"], fmu, step, n_steps),
+                            False)]
+    # a controlled cross-section: the secondary FDAs only (ModelParams refuses an active
+    # yaw or lateral FDA, and an active secondary FDA beside them)
+    sec = [k for k, pt in enumerate(pts) if pt["group"] == "secondary"]
+    if not sec:
+        return []
+    fda = pts[sec[0]]["fda"]
     if model.fda_mode == "native" and is_controlled(fda):
-        return [_DriverTask(NativeController(model.mbs, model.fdas, fda, step, n_steps, symbolic),
-                            True)]
+        return [_DriverTask(NativeController(model.mbs, [model.fdas[k] for k in sec], fda, step,
+                                             n_steps, symbolic), True)]
     if model.fda_mode == "native" and fda.variant == "active":
-        return [_FixedAlphaTask(fda.alpha, len(pts))]
+        return [_FixedAlphaTask(fda.alpha, len(sec))]
     return []
+
+
+def split_groups(series: dict, model) -> None:
+    """Move the yaw and lateral FDAs' columns of the FDA series to ``yaw_fda_*`` and
+    ``lateral_fda_*`` (in place): ``fda_*`` keeps the secondary FDAs' (n, 4)."""
+    groups = [pt["group"] for pt in getattr(model, "fda_points", ())]
+    if not groups or all(g == "secondary" for g in groups):
+        return
+    g = np.array(groups)
+    for key in [k for k in series if k.startswith("fda_")]:
+        a = series[key]
+        if a.ndim != 2 or a.shape[1] != len(g):
+            continue
+        for grp in ("yaw", "lateral"):
+            if np.any(g == grp):
+                series[f"{grp}_{key}"] = a[:, g == grp]
+        if np.any(g == "secondary"):
+            series[key] = a[:, g == "secondary"]
+        else:
+            del series[key]

@@ -22,6 +22,14 @@ class FdaElement:
     fda : FDAParams
     axis : tuple of 3 floats
         The element's axis (unit vector, track axes at rest): the plunger moves along it.
+    group : str
+        ``secondary`` (the study's FDA parallel to the vertical secondary suspension),
+        ``yaw`` (in the yaw damper's place) or ``lateral`` (the lateral damper's): the
+        series and summary keys of its stroke and force.
+    c_linear : float, optional
+        The linear model's equivalent damping of the quadratic loss [N s/m]; None: the
+        linear system's frequency-dependent ``c_fda`` (the secondary FDAs' quasi-linear
+        analysis). The Exudyn builder ignores it: Exudyn has the quadratic loss itself.
     """
 
     name: str
@@ -30,3 +38,5 @@ class FdaElement:
     bogie: str
     fda: FDAParams
     axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
+    group: str = "secondary"
+    c_linear: float | None = None
