@@ -1,6 +1,5 @@
 site_name: ngt_fullcar
 site_description: A high-speed railway car with Fluid Dynamic Absorbers in Exudyn, an FDA FMU, ride comfort
-repo_url: https://example.invalid/ngt_fullcar
 edit_uri: ""
 strict: true
 theme:
@@ -45,6 +44,7 @@ nav:
       - The flexible car body: model/carbody.md
       - The FDA: model/fda.md
       - FDA variants: model/fda_variants.md
+      - The FDA as a yaw damper: model/yaw_fda.md
       - Track excitation and comfort: model/track_comfort.md
       - Linear analysis and design: model/linear.md
       - The FDA as an FMU: fmu.md
@@ -55,6 +55,7 @@ nav:
       - FDA variants and the flexible car body: studies/variants_flexible.md
       - Robust optimization: studies/optimization.md
       - Hunting stability: studies/stability.md
+      - The yaw FDA study: studies/yaw_fda.md
   - Performance: performance.md
   - Reliability: reliability.md
   - Command line: cli.md

@@ -4,7 +4,7 @@ Setups, all 100 s simulated on Test Track 3 at 440 km/h, the Exudyn runs at the 
 step (1.25 ms), the two linear anchors at 1 ms:
 
 * ``zoh`` - **the limit anchor**: the exact zero-order-hold state-space loop of our
-  own linear full car (:func:`ngt_fullcar.linear.full_car`, 66 states), stepped in
+  own linear full car (``ngt_fullcar.linear.full_car``, 66 states), stepped in
   plain numpy (``x = Ad @ x + Bd @ u`` per step) with the same rail inputs;
 * ``baseline`` - the Exudyn full car without FDA;
 * ``native`` - four native FDAs (case 2, Table 5.1);
@@ -58,7 +58,7 @@ SETUPS_3D = ("zoh3d", "baseline3d", "native3d", "profile3d")
 #: the targets, as ratios of wall times measured in one run, and absolute ones
 TARGETS = {"native_over_zoh": 10.0, "fmu_over_native": 1.2, "flexible_over_baseline": 1.3,
            "native3d_over_zoh3d": 15.0, "profile3d_over_zoh3d": 25.0, "peak_rss_mb": 250.0, "table52_wall_s": 240.0,
-           "table52_quick_wall_s": 60.0}
+           "table52_quick_wall_s": 60.0, "help_wall_s": 1.0}
 RESULT_TAG = "NGT_BENCH_RESULT "
 ALLOCATION_WARNING = "memory allocations"
 
@@ -252,6 +252,21 @@ def time_table52(quick: bool, jobs: int = 2, log=print) -> dict:
     return {"wall_s": wall, "jobs": jobs, "quick": quick}
 
 
+def time_help(repeat: int = 3, log=print) -> dict:
+    """Wall time of ``ngt-fullcar --help`` in a fresh interpreter (median of ``repeat``)."""
+    walls = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        proc = subprocess.run([sys.executable, "-m", "ngt_fullcar", "--help"],
+                              capture_output=True, text=True)
+        walls.append(time.perf_counter() - t0)
+        if proc.returncode != 0:
+            raise RuntimeError(f"ngt-fullcar --help failed (exit {proc.returncode})")
+    wall = sorted(walls)[len(walls) // 2]
+    log(f"[bench] ngt-fullcar --help: {wall:.2f} s")
+    return {"wall_s": wall, "runs_s": walls}
+
+
 def run_bench(duration: float = 100.0, repeat: int = 1, setups=DEFAULT_SETUPS,
               safe: bool = False, fmu_path=None, table52: bool = False,
               table52_quick: bool = False, log=print) -> dict:
@@ -298,6 +313,7 @@ def run_bench(duration: float = 100.0, repeat: int = 1, setups=DEFAULT_SETUPS,
            "software": next((r["software"] for r in runs.get("baseline", []) + runs.get("native", [])
                              if "software" in r), {}), "setups": st, "ratios": ratios,
            "runs": [r for s in setups for r in runs[s]]}
+    out["help"] = time_help(log=log)
     if table52_quick:
         out["table52_quick"] = time_table52(True, log=log)
     if table52:
@@ -315,6 +331,7 @@ def run_bench(duration: float = 100.0, repeat: int = 1, setups=DEFAULT_SETUPS,
         met["table52_wall_s"] = out["table52"]["wall_s"] <= TARGETS["table52_wall_s"]
     if "table52_quick" in out:
         met["table52_quick_wall_s"] = out["table52_quick"]["wall_s"] <= TARGETS["table52_quick_wall_s"]
+    met["help_wall_s"] = out["help"]["wall_s"] <= TARGETS["help_wall_s"]
     out["targets"] = {"values": TARGETS, "met": met}
     out["machine"]["load_avg_end"] = os.getloadavg()[0]
     out["bench_wall_s"] = time.perf_counter() - t_start
@@ -338,6 +355,9 @@ def format_table(rec: dict) -> str:
                      + " / ".join(f"{sp.get(k, 0.0):.2f}" for k in ("build", "inputs", "solve", "post")))
     for k, v in rec["ratios"].items():
         lines.append(f"{k}: {v:.2f}" + (f" (target <= {TARGETS[k]:g})" if k in TARGETS else ""))
+    if "help" in rec:
+        lines.append(f"ngt-fullcar --help: {rec['help']['wall_s']:.2f} s (target <= "
+                     f"{TARGETS['help_wall_s']:g} s)")
     for key in ("table52_quick", "table52"):
         if key in rec:
             lines.append(f"{key}: {rec[key]['wall_s']:.1f} s on {rec[key]['jobs']} workers "

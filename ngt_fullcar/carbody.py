@@ -3,8 +3,8 @@
 The elastic car body (``CarbodyParams(model="flexible")``) is a uniform Euler-Bernoulli
 beam over the car-body length L with the rigid body's mass m, pitch inertia and roll
 inertia. It is discretized here, in plain numpy, and both car models use the result:
-the Exudyn model (:mod:`ngt_fullcar.model.carbody_ffrf`, an ``ObjectFFRFreducedOrder``)
-and the linear reference (:func:`ngt_fullcar.linear.full_car_flexible`).
+the Exudyn model (``ngt_fullcar.model.carbody_ffrf``, an ``ObjectFFRFreducedOrder``)
+and the linear reference (``ngt_fullcar.linear.full_car_flexible``).
 
 The mesh
 --------

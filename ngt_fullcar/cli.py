@@ -1,8 +1,8 @@
 """The ``ngt-fullcar`` command line (also ``python -m ngt_fullcar``).
 
-Each subcommand is a module of :mod:`ngt_fullcar.commands` with ``register(subparsers)``
+Each subcommand is a module of ``ngt_fullcar.commands`` with ``register(subparsers)``
 and a handler that calls one public function of the package and prints its result.
-Every :class:`~ngt_fullcar.errors.UserError` (bad input, a failed run, a broken FMU, an
+Every ``ngt_fullcar.errors.UserError`` (bad input, a failed run, a broken FMU, an
 unwritable folder) prints one line ``ngt-fullcar: error: ...`` and exits with 2, without
 a traceback; Ctrl-C prints ``ngt-fullcar: interrupted`` and exits with 130.
 """
@@ -10,18 +10,42 @@ a traceback; Ctrl-C prints ``ngt-fullcar: interrupted`` and exits with 130.
 from __future__ import annotations
 
 import argparse
+import importlib
 import signal
 import sys
 
-from .commands import (bench_cmd, comfort_cmd, contact_cmd, design_cmd, fmu_cmd, optimize_cmd,
-                       quarter_cmd, report_cmd, results_cmd, run_cmd, stability_cmd, sweep_cmd,
-                       table52_cmd, track_cmd, yaw_cmd)
 from .errors import UserError
 
-#: the commands in the order of --help
-COMMANDS = (run_cmd, table52_cmd, sweep_cmd, stability_cmd, yaw_cmd, contact_cmd, optimize_cmd,
-            report_cmd, results_cmd, track_cmd, comfort_cmd, fmu_cmd, quarter_cmd, design_cmd,
-            bench_cmd)
+#: the commands in the order of --help: name, module of ngt_fullcar.commands, one line.
+#: A command's module (and what it imports: Exudyn, scipy, matplotlib) is loaded only
+#: when that command runs, so that ``ngt-fullcar --help`` answers at once.
+COMMANDS = (
+    ("run", "run_cmd", "one full-car run (baseline or an FDA case)"),
+    ("table52", "table52_cmd", "reproduce Table 5.2 with confidence intervals and a report"),
+    ("sweep", "sweep_cmd", "sweep one parameter (comfort vs parameter, CSV and plot)"),
+    ("stability", "stability_cmd", "critical speed of the car in 3-D (hunting)"),
+    ("yaw-study", "yaw_cmd", "the FDA as a yaw damper (stability, comfort, curving)"),
+    ("yaw-optimize", "yaw_optimize_cmd", "robust design of the yaw FDA (NSGA-II)"),
+    ("contact", "contact_cmd", "contact geometry and equivalent conicity of a wheel-rail pair"),
+    ("optimize", "optimize_cmd", "robust multi-objective FDA design (NSGA-II)"),
+    ("report", "report_cmd", "rebuild a study's markdown, plots and HTML from its result"),
+    ("results", "results_cmd", "regenerate everything under results/ (or --quick)"),
+    ("track", "track_cmd", "synthesize track irregularities (ERRI B176) and show the Test "
+                           "Track 3 layout"),
+    ("comfort", "comfort_cmd", "Sperling Wz and EN 12299 comfort of accelerations in a CSV file"),
+    ("fmu", "fmu_cmd", "build and check the FDA FMU"),
+    ("quarter", "quarter_cmd", "quarter-car run (road, mb1, ngt) or the study's quarter-car "
+                               "tables"),
+    ("design", "design_cmd", "tune the FDA's k_pi (equal peaks) on a quarter car"),
+    ("bench", "bench_cmd", "speed benchmark: ratios to the limit anchor, memory"),
+)
+NAMES = tuple(c[0] for c in COMMANDS)
+
+
+def command_module(name: str):
+    """The module of command ``name`` (imported now)."""
+    mod = dict((c[0], c[1]) for c in COMMANDS)[name]
+    return importlib.import_module(f"ngt_fullcar.commands.{mod}")
 
 EPILOG = """\
 examples:
@@ -50,7 +74,9 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message} (see --help)\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(only: str | None = "*") -> argparse.ArgumentParser:
+    """The parser: every command registered (``only="*"``), or only ``only`` with the others
+    listed by name and one line (``None``: none registered, for the top-level --help)."""
     parser = _Parser(
         prog="ngt-fullcar",
         description="High-speed railway car with Fluid Dynamic Absorbers (FDA): Exudyn full-car "
@@ -58,13 +84,17 @@ def build_parser() -> argparse.ArgumentParser:
                     "Wz, EN 12299).",
         epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for mod in COMMANDS:
-        mod.register(sub)
+    for name, _, line in COMMANDS:
+        if only == "*" or only == name:
+            command_module(name).register(sub)
+        else:
+            sub.add_parser(name, help=line, add_help=False)
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(argv[0] if argv and argv[0] in NAMES else None)
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse already printed its one-line usage error

@@ -33,9 +33,9 @@ Cc), which depends on the gain only (Parseval), so the analog phase is not neede
 
 Limits
 ------
-Sampling rate fs >= 160 Hz (:data:`FS_MIN`): the weightings matter up to 80 Hz
+Sampling rate fs >= 160 Hz (``FS_MIN``): the weightings matter up to 80 Hz
 (the EN 12299 / ISO 2631-4 band is 0.4-80 Hz), so Nyquist must reach 80 Hz.
-Records shorter than 5 s (:data:`MIN_RECORD_S`, one EN 12299 block) are rejected.
+Records shorter than 5 s (``MIN_RECORD_S``, one EN 12299 block) are rejected.
 Accelerations are in m/s^2 (gravity removed), time in s.
 """
 
@@ -85,7 +85,7 @@ def sperling_filter(direction: str = "vertical") -> tuple[np.ndarray, np.ndarray
     -------
     b, a : numpy.ndarray
         Numerator and denominator coefficients in descending powers of s [s in rad/s],
-        as :func:`scipy.signal.freqs` takes them.
+        as ``scipy.signal.freqs`` takes them.
     """
     check_choice("direction", direction, DIRECTIONS)
     w = 2 * np.pi
@@ -177,7 +177,7 @@ def weighted(a, fs: float, weighting: str) -> np.ndarray:
     fs : float
         Sampling rate [Hz], >= 160.
     weighting : str
-        One of :data:`WEIGHTINGS`.
+        One of ``WEIGHTINGS``.
 
     Notes
     -----
@@ -274,7 +274,7 @@ def wz_spectral(a, fs: float, direction: str = "vertical",
     the i-th line of the record's amplitude spectrum (one-sided, 2|X_i|/N,
     rectangular window, mean removed) in ``band_hz`` (default 0.5-30 Hz).
 
-    For a single sinusoid on a spectral line this equals :func:`wz` (since
+    For a single sinusoid on a spectral line this equals ``wz`` (since
     a_i = sqrt 2 a_rms and 4.42 = (100 sqrt 2)^0.3). Unlike the rms method, which
     adds powers (Parseval, independent of the record length), it adds Wz_i^10 =
     (100 B a_i)^3: for broadband signals the result depends on the line spacing

@@ -6,7 +6,7 @@ xi_y [-], spin phi [1/m]), and return the creep forces on the wheel (F_x, F_y) [
 for small creepages Kalker's linear forces -f11 xi_x, -f22 xi_y, for large ones the
 Coulomb limit mu Q along the creepage.
 
-* :func:`polach` (Polach 1999, 2000): the closed form
+* ``polach`` (Polach 1999, 2000): the closed form
   F = (2 Q mu / pi) (eps / (1 + eps^2) + atan(eps)), eps = (2/3) C pi a^2 b s / (Q mu),
   s = sqrt(xi_x^2 + xi_y^2), C = (3/8) (G / a) sqrt((C11 xi_x / s)^2 + (C22 xi_y / s)^2).
   [A] The force points along Kalker's linear force (-C11 xi_x, -C22 xi_y) rather than
@@ -14,9 +14,9 @@ Coulomb limit mu Q along the creepage.
   direction, the creepage's, differs from them by the ratio C11 / C22, 7 % for the NGT
   wheel); with spin, xi_y + (f23 / f22) phi, [A] the spin as an equivalent lateral
   creepage. Its pieces are the operations of Exudyn's symbolic math;
-* :func:`fastsim` (Kalker 1982): the simplified theory on a grid of strips across the
+* ``fastsim`` (Kalker 1982): the simplified theory on a grid of strips across the
   ellipse, the traction built up from the leading edge and limited by mu times the Hertz
-  pressure; the reference for :func:`polach` between the two limits.
+  pressure; the reference for ``polach`` between the two limits.
 
 Sources
 -------
@@ -78,7 +78,7 @@ def polach(xi_x, xi_y, a, b, Q, mu, G, nu=0.25, phi=0.0, m=math, eps0=1e-12):
 
 
 def polach_scaled(xi_x, xi_y, phi, a, b, Q, mu, G, c11, c22, c23, m=math, eps0=1e-12):
-    """:func:`polach` with Kalker's coefficients given (a table of them over the contact
+    """``polach`` with Kalker's coefficients given (a table of them over the contact
     position, as the time-domain element has); the same arguments otherwise."""
     yeq = xi_y + (c23 * math.sqrt(a * b) / c22) * phi
     # Kalker's linear forces (per unit of G a b) and their magnitude
@@ -98,7 +98,7 @@ def fastsim(xi_x, xi_y, a, b, Q, mu, G, nu=0.25, phi=0.0, n_y=40, n_x=40):
     Parameters
     ----------
     xi_x, xi_y, a, b, Q, mu, G, nu, phi
-        As :func:`polach`.
+        As ``polach``.
     n_y, n_x : int
         Strips across the ellipse and cells along each strip.
     """

@@ -1,12 +1,12 @@
 """FDA design by the study's method (Fig. 4.4), automated; plain numpy/scipy.
 
 The method: take an amplitude X of z_pi - z_c (from a nonlinear run, or the
-quasi-linear estimate :func:`random_amplitude`), build the linear quarter car
+quasi-linear estimate ``random_amplitude``), build the linear quarter car
 with the frequency-dependent equivalent damping c_fda(w) = 8/(3 pi) C_q w X
 (Eq. 2.43) at every frequency, tune the plunger spring k_pi so that the car-body
 transfer function has two equal peaks (Den Hartog's equal-peak criterion,
-:func:`tune_k_pi`), and raise the area ratio alpha until the damping suffices
-(:func:`design_fda`).
+``tune_k_pi``), and raise the area ratio alpha until the damping suffices
+(``design_fda``).
 
 Criterion for "the damping suffices" (the study's "smooth transition with reduced
 peaks", made quantitative): at the equal-peak tuning, the valley between the two
@@ -170,7 +170,7 @@ def quarter_car_system(car: linear.RailQuarterCar, fda: FDAParams | None,
 
     Parameters
     ----------
-    car : RailQuarterCar (e.g. :func:`linear.ngt_quarter_car`)
+    car : RailQuarterCar (e.g. ``linear.ngt_quarter_car``)
     fda : FDAParams or None (conventional car)
     amplitude : X of z_pi - z_c [m] (required with an FDA)
     track : "B" (moving track model B, as the study's Dymola model) or "ground"
@@ -193,7 +193,7 @@ def carbody_magnitude(sysm: linear.LinearSystem, omega, kind: str = "displacemen
 
 @dataclass
 class TuningResult:
-    """Result of :func:`tune_k_pi`.
+    """Result of ``tune_k_pi``.
 
     Attributes
     ----------
@@ -253,7 +253,7 @@ def tune_k_pi(car: linear.RailQuarterCar, fda: FDAParams, amplitude: float, *,
     car : RailQuarterCar
     fda : FDAParams (its k_pi is the start value only through k_bounds' default)
     amplitude : X of z_pi - z_c [m] for c_fda(w) = 8/(3 pi) C_q w X
-    track, k_contact : see :func:`quarter_car_system`
+    track, k_contact : see ``quarter_car_system``
     kind : "displacement" (default, the study's |z_c/z_0|) or "acceleration"
     f_band : band [Hz] holding the car-body mode and the absorber, not the bogie
     k_bounds : search range [N/m]; default a factor 10 around the plunger's
@@ -281,7 +281,7 @@ def tune_k_pi(car: linear.RailQuarterCar, fda: FDAParams, amplitude: float, *,
 
 @dataclass
 class DesignResult:
-    """Result of :func:`design_fda`: every alpha tried, and the accepted one."""
+    """Result of ``design_fda``: every alpha tried, and the accepted one."""
 
     steps: list[TuningResult]
     chosen: TuningResult | None
@@ -293,7 +293,7 @@ def design_fda(car: linear.RailQuarterCar, fda: FDAParams, amplitude: float | Ca
                target_peak_ratio: float | None = None, **tune_kwargs) -> DesignResult:
     """The alpha iteration of Fig. 4.4: raise alpha until the damping suffices.
 
-    For each alpha (increasing), k_pi is tuned by :func:`tune_k_pi`. The design is
+    For each alpha (increasing), k_pi is tuned by ``tune_k_pi``. The design is
     accepted at the first alpha whose equal-peak response has valley/peak >=
     ``valley_ratio`` or merged peaks, and (if given) peak <= ``target_peak_ratio``
     x the conventional peak.

@@ -1,7 +1,7 @@
 """Exceptions of ngt_fullcar. This module imports nothing of the package.
 
 Every error a user can cause or meet (bad input, a failed run, a broken FMU, an
-unwritable folder) is a :class:`UserError`: the command line prints its first line
+unwritable folder) is a ``UserError``: the command line prints its first line
 as ``ngt-fullcar: error: ...`` and exits with 2, without a traceback. Internal
 errors (bugs) stay ordinary exceptions, so that they do show a traceback.
 """

@@ -362,7 +362,7 @@ def yaw_presets(k_series: float, m_moving: float, c_target: float, omega: float,
       damper's moving mass ``m_moving``: mostly an inerter (b = m_F alpha (alpha - 1)).
     * ``yaw-matched``: the same, with alpha raised until the equivalent damping at the
       stroke ``amplitude`` and ``omega`` equals the conventional damper's ``c_target``
-      (:func:`alpha_for_damping`).
+      (``alpha_for_damping``).
 
     Parameters
     ----------
@@ -531,7 +531,7 @@ def reference_response(fda: FDAParams, motion: Motion, t_eval: np.ndarray,
     """Integrate the plunger for prescribed point motions (DOP853, tight tolerances).
 
     Every variant: the orifice enters through C_q and M_f. For the active variant
-    the controller of :func:`controller_step` is sampled at the spacing of ``t_eval``
+    the controller of ``controller_step`` is sampled at the spacing of ``t_eval``
     (uniform), and within each interval alpha is linear in time.
 
     Parameters
@@ -552,7 +552,7 @@ def reference_response(fda: FDAParams, motion: Motion, t_eval: np.ndarray,
 
     Returns
     -------
-    dict of arrays over ``t_eval``: ``t``, ``v_pi`` and the keys of :func:`outputs`;
+    dict of arrays over ``t_eval``: ``t``, ``v_pi`` and the keys of ``outputs``;
     for the active variant also ``alpha``, ``alpha_dot`` (over the interval that
     starts at each time) and ``work_act`` (the actuator's work from the start) [J].
     """

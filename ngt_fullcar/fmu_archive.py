@@ -5,19 +5,19 @@ An FMU is a zip archive with native code in it. Running that code is the user's 
 *before* that point: the disk, the files outside the temporary folder, and the parser.
 
 * The file must be a regular file (not a FIFO, a device or a folder) of at most
-  :data:`MAX_FMU_BYTES`.
+  ``MAX_FMU_BYTES``.
 * Every member name must be a plain relative path: no absolute path, no backslash, no
   ``..`` and no drive letter (a zip-slip entry is refused, not skipped).
 * Only what a run needs is extracted: ``modelDescription.xml``, the binary of this
   platform and ``resources/`` (which an FMU may read through its resource location).
-  The extracted size is capped per member (:data:`MAX_MEMBER_BYTES`), in total
-  (:data:`MAX_EXTRACT_BYTES`) and by the compression ratio (:data:`MAX_RATIO` for a
-  member that expands beyond :data:`RATIO_FLOOR_BYTES`). The caps are counted on the
+  The extracted size is capped per member (``MAX_MEMBER_BYTES``), in total
+  (``MAX_EXTRACT_BYTES``) and by the compression ratio (``MAX_RATIO`` for a
+  member that expands beyond ``RATIO_FLOOR_BYTES``). The caps are counted on the
   bytes actually inflated, not on the sizes the archive claims.
 * ``modelDescription.xml`` is read with a hardened lxml parser (no entity resolution,
   no network, no DTD loading, no huge trees) and refused if it declares a DTD, before
   FMPy ever parses it.
-* Any failure (a corrupt member, a CRC error, zlib's errors) is one :class:`FMUError`
+* Any failure (a corrupt member, a CRC error, zlib's errors) is one ``FMUError``
   line, and the partly extracted folder is removed.
 """
 
@@ -60,7 +60,7 @@ _DRIVE = re.compile(r"^[A-Za-z]:")
 
 
 def regular_file(path: str | Path, what: str, max_bytes: int, error=FMUError) -> Path:
-    """:func:`ngt_fullcar.io.regular_file` with the FMU's error class by default."""
+    """``ngt_fullcar.io.regular_file`` with the FMU's error class by default."""
     return _io_regular_file(path, what, max_bytes, error)
 
 
@@ -152,7 +152,7 @@ class FmuArchive:
         """Extract what a run needs into ``dest`` (a new temporary folder by default).
 
         ``modelDescription.xml``, ``binaries/<platform>/<identifier><ext>`` and
-        ``resources/``. On any failure the folder is removed and :class:`FMUError` raised.
+        ``resources/``. On any failure the folder is removed and ``FMUError`` raised.
         """
         self.read_xml()     # the checks of the description come first
         want = ["modelDescription.xml", self.binary_name(identifier)]
@@ -223,7 +223,7 @@ def check_xml(data: bytes, label: str) -> None:
 def model_description(archive: FmuArchive, **kw):
     """FMPy's model description of ``archive``, read from the checked XML only.
 
-    FMPy parses a file that :func:`check_xml` has passed (no DTD), never the archive.
+    FMPy parses a file that ``check_xml`` has passed (no DTD), never the archive.
     A validation failure names its first problem. ``kw`` goes to FMPy's
     ``read_model_description`` (``validate_variable_names``, ...).
     """

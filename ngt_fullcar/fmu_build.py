@@ -1,6 +1,6 @@
 """Build the FDA FMU (``fda_fmu/``) into a cached ``.fmu``, rebuilding when stale.
 
-:func:`fmu_path` returns the FMU, building it first when it is missing or when its
+``fmu_path`` returns the FMU, building it first when it is missing or when its
 sources changed. Staleness is decided by a SHA-256 over the source files and the
 build flags, stored inside the FMU (``documentation/build_info.json``), not by
 modification times. The build calls ``gcc`` directly; it writes into a temporary
@@ -169,7 +169,7 @@ def default_fmu_path(src: Path = DEFAULT_SOURCE_DIR) -> Path:
 def build_fmu(out: Path | None = None, src: Path = DEFAULT_SOURCE_DIR) -> Path:
     """Build the FMU from ``src`` into ``out`` (default ``src/build/FDA.fmu``), always.
 
-    Returns the path of the FMU. Raises :class:`FMUBuildError` with a one-line first
+    Returns the path of the FMU. Raises ``FMUBuildError`` with a one-line first
     message if the sources or the compiler are missing or the compilation fails.
     """
     src = Path(src).resolve()

@@ -67,17 +67,28 @@ def atomic_write_json(path: Path, obj: Any) -> None:
                                        allow_nan=False) + "\n")
 
 
+#: the largest CSV record read [bytes]; 512 MB (an hour of 8 channels at 1 kHz is 0.3 GB)
+MAX_CSV_BYTES = 512 << 20
+#: the largest JSON result file read [bytes]; 256 MB (a study's result is a few MB)
+MAX_JSON_BYTES = 256 << 20
+
+
 def read_json(path: str | Path, error=UserError, missing: str = "does not exist"):
     """The JSON content of ``path``, or ``error`` (a UserError class) in one line naming it."""
     path = Path(path)
+    if not path.exists() and not path.is_symlink():
+        raise error(f"{path} {missing}")
+    if path.is_dir():
+        raise error(f"{path} is a folder, not a JSON file")
+    regular_file(path, "file", MAX_JSON_BYTES, error)
     try:
         return json.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise error(f"{path} {missing}") from None
-    except IsADirectoryError:
-        raise error(f"{path} is a folder, not a JSON file") from None
     except (UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise error(f"{path} is not valid JSON ({exc})") from None
+    except RecursionError:
+        raise error(f"{path} nests too deeply to be a result file") from None
 
 
 def atomic_save_npz(path: Path, **arrays: np.ndarray) -> None:
@@ -92,10 +103,7 @@ def atomic_save_npz(path: Path, **arrays: np.ndarray) -> None:
 def read_csv_columns(path: Path, time_column: str, columns: list[str] | None):
     """Read the time column and the acceleration columns of a CSV; raise UserError naming
     the column for a missing column, a non-number or NaN."""
-    path = Path(path)
-    if not path.is_file():
-        raise UserError(f"file {str(path)!r} does not exist" if not path.exists()
-                        else f"{str(path)!r} is not a file")
+    path = regular_file(path, "file", MAX_CSV_BYTES)
     try:
         with open(path, newline="", encoding="utf-8") as fh:
             rows = list(csv.reader(fh))

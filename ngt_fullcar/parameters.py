@@ -160,7 +160,7 @@ LATERAL_DAMPERS = YAW_DAMPERS
 
 @dataclass(frozen=True)
 class LateralParams(Params):
-    """What the car in 3-D adds to :class:`VehicleParams` (``--model 3d``).
+    """What the car in 3-D adds to ``VehicleParams`` (``--model 3d``).
 
     No lateral data of the NGT car are published. The defaults are a composite of
     sourced values of 300-400 km/h cars ([HD], [YD], [C6]) and stated assumptions [A],
@@ -457,7 +457,7 @@ class CarbodyParams(Params):
     """The car body: a rigid body, or flexible (a uniform free-free beam, modally reduced).
 
     The flexible car body is a uniform Euler-Bernoulli beam over ``carbody_length`` with
-    the rigid body's mass, pitch and roll inertia (:mod:`ngt_fullcar.carbody`). Its
+    the rigid body's mass, pitch and roll inertia (``ngt_fullcar.carbody``). Its
     bending stiffness EI follows from the first vertical bending frequency,
     f1 = (4.730^2 / (2 pi L^2)) sqrt(EI / mu), mu = m / L; the torsion stiffness GJ
     from the first torsion frequency, f_t = (1 / (2 L)) sqrt(GJ / (I_roll / L)).
@@ -694,7 +694,7 @@ class RunSettings(Params):
 
 
 #: the lowest sensor rate the comfort filters accept [Hz] (Nyquist at the top of the
-#: 0.4-80 Hz comfort band); kept equal to :data:`ngt_fullcar.comfort.FS_MIN`
+#: 0.4-80 Hz comfort band); kept equal to ``ngt_fullcar.comfort.FS_MIN``
 MIN_OUTPUT_RATE = 160.0
 #: the shortest evaluation window [s]: one EN 12299 block of 5 s
 MIN_EVALUATION_S = 5.0
@@ -786,7 +786,7 @@ class ModelParams(Params):
               "needs at least 4 steps")
 
 
-#: the tables a parameter file may have (the fields of :class:`ModelParams`)
+#: the tables a parameter file may have (the fields of ``ModelParams``)
 TOML_TABLES = tuple(f.name for f in fields(ModelParams))
 
 
@@ -794,7 +794,7 @@ def load_toml(path: str | Path, base: ModelParams | None = None,
               data: dict | None = None) -> ModelParams:
     """Read a TOML file of overrides onto ``base`` (default: the embedded defaults).
 
-    ``data`` passes tables already read with :func:`ngt_fullcar.paramtools.read_toml`.
+    ``data`` passes tables already read with ``ngt_fullcar.paramtools.read_toml``.
     An ``[fda]`` table applies to ``base.fda`` (it needs an FDA in ``base``).
     """
     data = dict(read_toml(path) if data is None else data)

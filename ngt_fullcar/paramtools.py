@@ -1,6 +1,6 @@
 """The machinery of every parameter set: range checks, strict types, dict and TOML round trips.
 
-A parameter set is a frozen dataclass that mixes in :class:`Params`. Its fields are
+A parameter set is a frozen dataclass that mixes in ``Params``. Its fields are
 SI values with a type hint (``float``, ``int``, ``bool``, ``str``, a tuple of
 floats, another parameter set, or an optional parameter set). Values that arrive
 from TOML or the command line are checked against those hints before anything is
@@ -12,7 +12,7 @@ computed:
 * a ``str`` takes only a string.
 
 Unknown keys are rejected with the closest known key as a suggestion. Every error
-is a :class:`~ngt_fullcar.errors.ParameterError` whose message names the parameter
+is a ``ngt_fullcar.errors.ParameterError`` whose message names the parameter
 and what it must be.
 """
 
@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import ParameterError
+from .io import regular_file
 
 # --------------------------------------------------------------------------
 # checks
@@ -156,7 +157,7 @@ def coerce(name: str, value: Any, hint) -> Any:
 class Params:
     """Mixin for frozen parameter dataclasses: ``validate``, dict/TOML round trips, ``replace``.
 
-    Subclasses override :meth:`validate` (called after construction) with their
+    Subclasses override ``validate`` (called after construction) with their
     range checks.
     """
 
@@ -258,27 +259,48 @@ def _param_class(hint):
 # TOML files
 # --------------------------------------------------------------------------
 
+#: the largest parameter file [bytes]: 1 MB, a thousand times a full one
+MAX_TOML_BYTES = 1 << 20
+#: the deepest nesting of tables and arrays a parameter file may have (ours: 3)
+MAX_TOML_DEPTH = 8
+
+
 def read_toml(path: str | Path, what: str = "params file") -> dict:
     """The tables of a TOML file, or a one-line ParameterError naming the file.
 
     A missing file, a folder, a file that is not UTF-8 text and invalid TOML are
     each reported in one line.
     """
-    path = Path(path)
-    if path.is_dir():
-        raise ParameterError(f"{what} {str(path)!r} is a folder, not a TOML file")
+    path = regular_file(path, what, MAX_TOML_BYTES, ParameterError)
     try:
-        raw = path.read_bytes()
-    except FileNotFoundError:
-        raise ParameterError(f"{what} {str(path)!r} does not exist") from None
+        with open(path, "rb") as fh:
+            raw = fh.read(MAX_TOML_BYTES + 1)
     except OSError as exc:
         raise ParameterError(f"{what} {str(path)!r} cannot be read: {exc.strerror}") from None
+    if len(raw) > MAX_TOML_BYTES:
+        raise ParameterError(f"{what} {str(path)!r} grew beyond {MAX_TOML_BYTES} bytes while "
+                             "it was read")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
         raise ParameterError(f"{what} {str(path)!r} is not UTF-8 text (byte {exc.start}): "
                              "is it a TOML file?") from None
     try:
-        return tomllib.loads(text)
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ParameterError(f"{what} {str(path)!r} is not valid TOML: {exc}") from None
+    except RecursionError:
+        raise ParameterError(f"{what} {str(path)!r} nests too deeply to be a parameter "
+                             "file") from None
+    if _depth(data) > MAX_TOML_DEPTH:
+        raise ParameterError(f"{what} {str(path)!r} nests tables or arrays {_depth(data)} deep: "
+                             f"a parameter file has at most {MAX_TOML_DEPTH} levels")
+    return data
+
+
+def _depth(obj, level: int = 0) -> int:
+    """How deep tables and arrays nest (stops counting past MAX_TOML_DEPTH + 1)."""
+    if level > MAX_TOML_DEPTH or not isinstance(obj, (dict, list)):
+        return level
+    items = obj.values() if isinstance(obj, dict) else obj
+    return max((_depth(v, level + 1) for v in items), default=level + 1)

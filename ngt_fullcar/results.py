@@ -34,10 +34,10 @@ from .render import lateral as r_lat
 from .render import table52 as r_t52
 from .render import yaw_fda as r_yaw
 from .runner import Cache, Runner, check_key, check_writable
-from .studies import (band_sensitivity, contact_geometry, design_method, fda_variants,
+from .studies import (band_sensitivity, combined_3d, contact_geometry, design_method, fda_variants,
                       flexible_sensitivity, fmu_vs_native, lateral_ride, nonlinear_stability,
                       optimization, quarter_car, running_safety, sensitivity, stability, table52,
-                      yaw_fda)
+                      yaw_fda, yaw_optimization)
 from .studies.base import Result
 
 
@@ -221,6 +221,22 @@ def step_yaw_fda(ctx: Context) -> list[Path]:
     return r_yaw.write(yaw_fda.compute(cfg, ctx.runner), ctx.out / "yaw_fda")
 
 
+def step_yaw_optimize(ctx: Context) -> list[Path]:
+    cfg = (yaw_optimization.quick_config(command=ctx.command) if ctx.quick
+           else yaw_optimization.YawOptConfig(command=ctx.command))
+    res = yaw_optimization.compute(cfg, ctx.runner,
+                                   checkpoint=yaw_optimization.checkpoint_path(ctx.runner))
+    return r_yaw.write_optimization(res, ctx.out / "yaw_fda")
+
+
+def step_combined_3d(ctx: Context) -> list[Path]:
+    cfg = combined_3d.CombinedConfig(command=ctx.command)
+    if ctx.quick:
+        cfg = combined_3d.CombinedConfig(cases=("baseline", "case5"), speeds_kmh=(400.0,),
+                                         seeds=1, duration_s=20.0, command=ctx.command)
+    return r_lat.write_combined(combined_3d.compute(cfg, ctx.runner), ctx.out / "lateral")
+
+
 def step_contact(ctx: Context) -> list[Path]:
     cfg = contact_geometry.ContactConfig(command=ctx.command)
     return r_contact.write(contact_geometry.compute(cfg), ctx.out / "lateral" / "contact_s1002_60e1")
@@ -246,7 +262,10 @@ STEPS: list[tuple[str, str, Callable]] = [
     ("lateral_nonlinear", "lateral/nonlinear_stability.md/.json, lateral/nonlinear_*",
      step_lateral_nonlinear),
     ("safety", "lateral/safety.md/.json", step_safety),
+    ("combined_3d", "lateral/combined.md/.json", step_combined_3d),
     ("yaw_fda", "yaw_fda/ (yaw_fda.md/.json, yaw_fda/critical_speed.png)", step_yaw_fda),
+    ("yaw_optimize", "yaw_fda/ (optimization.md, pareto.csv/png, verified.json)",
+     step_yaw_optimize),
     ("bench", "bench.json", step_bench),
 ]
 STEP_NAMES = tuple(s[0] for s in STEPS)
@@ -261,6 +280,8 @@ STEP_JSON = {"quarter": "quarter_car_tables.json", "design": "design_method.json
              "contact": "lateral/contact_s1002_60e1/contact.json",
              "lateral_nonlinear": "lateral/nonlinear_stability.json",
              "safety": "lateral/safety.json", "yaw_fda": "yaw_fda/yaw_fda.json",
+             "combined_3d": "lateral/combined.json",
+             "yaw_optimize": "yaw_fda/verified.json",
              "bench": "bench.json"}
 
 

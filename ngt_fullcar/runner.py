@@ -1,9 +1,9 @@
 """Many runs: worker processes on all cores, or a Dask cluster; cached, resumable, robust.
 
-A study hands a list of :class:`~ngt_fullcar.spec.RunSpec` to :meth:`Runner.run`. Each
-run's key is :meth:`RunSpec.key` (the spec, the numerical source code and the FMU),
+A study hands a list of ``ngt_fullcar.spec.RunSpec`` to ``Runner.run``. Each
+run's key is ``RunSpec.key`` (the spec, the numerical source code and the FMU),
 so a changed parameter or model recomputes and an unchanged one is read back from
-the :class:`Cache`. Finished runs are written to the cache as they complete
+the ``Cache``. Finished runs are written to the cache as they complete
 (atomically, summary last), so an interrupted study resumes where it stopped.
 
 What a study can rely on
@@ -18,7 +18,7 @@ What a study can rely on
   parent dies (Linux ``PR_SET_PDEATHSIG``) and also watches its parent's pid.
 * **A dead worker costs one retry, not the study.** When a worker dies (killed, out of
   memory), the run it held is retried once in a fresh pool; if it dies again it is
-  reported in one line (:class:`~ngt_fullcar.errors.RunFailed`), and every other run
+  reported in one line (``ngt_fullcar.errors.RunFailed``), and every other run
   is kept in the cache.
 * **Ctrl-C** stops the workers (they ignore SIGINT themselves) and raises
   KeyboardInterrupt in the parent only.
@@ -74,8 +74,13 @@ def check_writable(folder: str | Path, what: str) -> Path:
     return folder
 
 
-#: the form of a run key (:meth:`RunSpec.key`): 16 lower-case hex digits
+#: the form of a run key (``RunSpec.key``): 16 lower-case hex digits
 KEY_PATTERN = re.compile(r"[0-9a-f]{16}")
+#: how long a broken pool's workers get to end after SIGTERM before SIGKILL [s]
+POOL_JOIN_S = 10.0
+#: how long a Dask scheduler may have no worker before a study gives up [s]; [A] 60 s:
+#: long enough for a worker to restart, short against a study's minutes
+DASK_STALL_S = float(os.environ.get("NGT_DASK_STALL_S", "60"))
 
 
 def check_key(key, where: str = "run key") -> str:
@@ -94,7 +99,7 @@ def check_key(key, where: str = "run key") -> str:
 class Cache:
     """Run results stored as ``root/<key>/summary.json`` (+ ``timeseries.npz``).
 
-    Keys are checked (:func:`check_key`): only a folder directly under ``root`` is ever
+    Keys are checked (``check_key``): only a folder directly under ``root`` is ever
     read, moved or written.
     """
 
@@ -307,6 +312,7 @@ class Runner:
             raise ParameterError(f"jobs = {jobs!r} is not allowed: must be an integer >= 1")
         self.scheduler = scheduler
         self.progress = progress
+        self.stall_s = DASK_STALL_S
 
     def check(self) -> None:
         """Checks that need no computing: the cache folder is writable."""
@@ -379,6 +385,7 @@ class Runner:
         pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx,
                                    initializer=_worker_init, initargs=(os.getpid(),))
         futs = {}
+        broken = False
         try:
             with _sigint_blocked():  # submit() starts the worker processes
                 for k, s in pending.items():
@@ -390,6 +397,9 @@ class Runner:
                     try:
                         fut.result()
                     except BrokenProcessPool:
+                        # a worker died, busy or idle: its siblings may wait forever on a
+                        # lock it held, so the pool is torn down, never waited on
+                        broken = True
                         futs[fut] = k
                         return self._culprits(futs, pending)
                     res = self.cache.load(k, want[k])
@@ -402,12 +412,16 @@ class Runner:
                         bar.update()
             return None
         except BaseException:
+            broken = True
             for f in futs:
                 f.cancel()
-            _terminate(pool)
             raise
         finally:
-            pool.shutdown(wait=True, cancel_futures=True)
+            if broken:
+                _terminate(pool, join_s=POOL_JOIN_S)
+                pool.shutdown(wait=False, cancel_futures=True)
+            else:
+                pool.shutdown(wait=True, cancel_futures=True)
 
     def _culprits(self, futs: dict, pending: dict) -> list[str]:
         """Keys of the unfinished runs whose lock holder is dead (the killed worker's)."""
@@ -421,7 +435,7 @@ class Runner:
 
     def _run_dask(self, todo: dict, want: dict, results: dict, bar) -> None:
         try:
-            from dask.distributed import Client, as_completed  # optional extra "dask"
+            from dask.distributed import Client  # optional extra "dask"
         except ImportError:  # pragma: no cover - optional extra
             raise ParameterError("--scheduler needs dask.distributed: "
                                  "pip install 'ngt_fullcar[dask]'") from None
@@ -429,7 +443,7 @@ class Runner:
         try:
             futs = {client.submit(_worker_task, s.to_dict(), None, want[k], pure=False,
                                   key=f"ngt-{k}"): k for k, s in todo.items()}
-            for fut in as_completed(list(futs)):
+            for fut in _completed_or_stalled(client, list(futs), self.stall_s):
                 k = futs[fut]
                 _, out = fut.result()
                 res = RunResult(out["summary"], out["series"] if want[k] else {})
@@ -443,11 +457,58 @@ class Runner:
                 client.close()
 
 
-def _terminate(pool: ProcessPoolExecutor) -> None:
-    """Stop a pool's workers now (Ctrl-C, or an error in the parent)."""
-    for p in list(getattr(pool, "_processes", {}).values()):
+def _completed_or_stalled(client, futs: list, stall_s: float):
+    """The futures as they complete; a one-line RunFailed when the scheduler has had no
+    worker for ``stall_s`` seconds (a cluster that lost its workers never finishes)."""
+    from dask.distributed import as_completed
+    it = as_completed(futs)
+    left = len(futs)
+    since = None
+    while left:
+        try:
+            batch = it.next_batch(block=False)
+        except StopIteration:
+            return
+        if batch:
+            since = None
+            for f in batch:
+                left -= 1
+                yield f
+            continue
+        try:
+            n_workers = len(client.scheduler_info().get("workers", {}))
+        except Exception:  # noqa: BLE001 - the scheduler itself is gone
+            n_workers = 0
+        now = time.monotonic()
+        if n_workers:
+            since = None
+        elif since is None:
+            since = now
+        elif now - since > stall_s:
+            raise RunFailed(f"the Dask scheduler has had no worker for {stall_s:g} s with "
+                            f"{left} runs left: start workers (dask worker ADDRESS) and run "
+                            "again; the finished runs are kept in the cache")
+        time.sleep(0.2)
+
+
+def _terminate(pool: ProcessPoolExecutor, join_s: float = 0.0) -> None:
+    """Stop a pool's workers now (Ctrl-C, an error in the parent, a broken pool): SIGTERM,
+    then SIGKILL for those still alive after ``join_s`` seconds, each joined."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    for p in procs:
         with contextlib.suppress(Exception):
             p.terminate()
+    if join_s <= 0:
+        return
+    end = time.monotonic() + join_s
+    for p in procs:
+        with contextlib.suppress(Exception):
+            p.join(max(0.0, end - time.monotonic()))
+    for p in procs:
+        with contextlib.suppress(Exception):
+            if p.is_alive():
+                p.kill()
+                p.join(1.0)
 
 
 __all__ = ["Cache", "Runner", "compute", "check_writable", "default_jobs", "SimulationError"]

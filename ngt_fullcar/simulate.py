@@ -1,19 +1,19 @@
-"""One full-car run: build, solve, measure, and return a :class:`RunResult`.
+"""One full-car run: build, solve, measure, and return a ``RunResult``.
 
 The run
 -------
-1. :func:`ngt_fullcar.track.rail_inputs` gives the rail heights under each of the
+1. ``ngt_fullcar.track.rail_inputs`` gives the rail heights under each of the
    eight wheels on the time grid t_k = k h (design geometry plus irregularities,
    the irregularities faded in over the first seconds so that the run starts from
    the static equilibrium).
-2. Exudyn integrates the car (:mod:`ngt_fullcar.model.fullcar`) with
+2. Exudyn integrates the car (``ngt_fullcar.model.fullcar``) with
    generalized-alpha at a fixed step. Once per step an
-   :class:`~ngt_fullcar.model._exu.InputFeeder` writes the heights of that step into
+   ``ngt_fullcar.model._exu.InputFeeder`` writes the heights of that step into
    Exudyn symbolic variables, which the contact forces read in C++. With the FDA as
    FMU, the same pre-step function also drives the four FMU instances
-   (:mod:`ngt_fullcar.model.fda_fmu_coupling`).
-3. The model returns its named series (:meth:`FullCarModel.series`); the comfort
-   indices come from :mod:`ngt_fullcar.comfort`, over the evaluation window (the
+   (``ngt_fullcar.model.fda_fmu_coupling``).
+3. The model returns its named series (``FullCarModel.series``); the comfort
+   indices come from ``ngt_fullcar.comfort``, over the evaluation window (the
    last ``eval_fraction`` of the run, the study's "90 % of the running distance").
 """
 
@@ -80,7 +80,7 @@ class RunResult:
 
     ``summary`` is the content of ``summary.json`` (SI values, names with units where
     they cross an interface); ``series`` the named arrays of the model
-    (:meth:`ngt_fullcar.model.fullcar.FullCarModel.series`).
+    (``ngt_fullcar.model.fullcar.FullCarModel.series``).
     """
 
     summary: dict
@@ -138,7 +138,7 @@ _REQUIRED = {"case": str, "fda": str, "seed": int, "speed_kmh": float, "duration
 
 
 def validate_summary(summary, where) -> None:
-    """Raise :class:`CorruptRun` unless ``summary`` has the layout of this version."""
+    """Raise ``CorruptRun`` unless ``summary`` has the layout of this version."""
     if not isinstance(summary, dict):
         raise CorruptRun(f"{where}: not a JSON object")
     if summary.get("schema") != SUMMARY_SCHEMA:
@@ -257,7 +257,7 @@ def run(spec: RunSpec, *, progress: bool = False, keep_series: bool = True,
     Parameters
     ----------
     spec : RunSpec
-        The run (:meth:`RunSpec.for_case` or :func:`ngt_fullcar.spec.build_spec`).
+        The run (``RunSpec.for_case`` or ``ngt_fullcar.spec.build_spec``).
     progress : bool
         Show a progress bar over the simulated time.
     keep_series : bool
@@ -411,7 +411,7 @@ def instability_frequency(sum_y: np.ndarray, fs: float) -> float:
     """The frequency of the largest peak of the spectrum of ``sum_y`` (n, axles) [Hz].
 
     Welch's estimate (8 s Hann segments, half overlapping, the axles' spectra summed)
-    between :data:`HUNTING_BAND_HZ`; EN 14363 centres its band-pass filter on this
+    between ``HUNTING_BAND_HZ``; EN 14363 centres its band-pass filter on this
     frequency when the instability frequency is not known beforehand.
     """
     x = np.asarray(sum_y, dtype=float)
@@ -453,7 +453,7 @@ def hunting(series: dict, speed: float, axle_load_n: float, t0: float) -> dict:
     """A sustained lateral oscillation of the wheelsets (EN 14363's instability criterion).
 
     Each axle's guiding force sum Sum Y, band-pass filtered at the instability frequency
-    f0 +- 2 Hz (f0: the peak of its spectrum, :func:`instability_frequency`), its rms over
+    f0 +- 2 Hz (f0: the peak of its spectrum, ``instability_frequency``), its rms over
     a sliding 100 m, against half of Prud'homme's limit; from ``t0`` [s] on.
     Returns ``{"detected", "first_t_s", "max_rms_sum_y_kN", "limit_kN", "f0_hz"}``.
     """
@@ -580,7 +580,7 @@ def ideal_track_response(veh, params: ModelParams, duration: float, y0: float = 
         The time step [s] (default ``params.solver.step``).
     speed : callable, optional
         ``speed(t)`` [m/s]: a speed that varies over the run (a run-down). Only the
-        real-profile contact (:class:`~ngt_fullcar.vehicle.ProfileContact`) takes the speed
+        real-profile contact (``ngt_fullcar.vehicle.ProfileContact``) takes the speed
         in every step; a description without one is refused.
 
     Returns
@@ -665,7 +665,7 @@ def summarize(series: dict, spec: RunSpec, wall: float, fade: float,
               carbody: dict | None = None) -> dict:
     """The summary.json content of a run (SI; units in the key names).
 
-    ``carbody`` describes a flexible car body (:meth:`ngt_fullcar.carbody.CarbodyFE.describe`);
+    ``carbody`` describes a flexible car body (``ngt_fullcar.carbody.CarbodyFE.describe``);
     the summary's ``carbody`` entry adds the floor points along the car with their rms
     and Wz (``floor_x_m``, ``rms_acc_z_along_m_s2``, ``wz_along``).
     """

@@ -1,15 +1,15 @@
-"""What one run is: a frozen :class:`RunSpec`, built from defaults, then TOML, then flags.
+"""What one run is: a frozen ``RunSpec``, built from defaults, then TOML, then flags.
 
-A :class:`RunSpec` holds everything that determines a run's numbers: the model
+A ``RunSpec`` holds everything that determines a run's numbers: the model
 parameters (vehicle, track model, contact, excitation, solver, run settings and the
 FDA), how the FDA enters (``none``, ``native``, ``fmu``) and the FMU file. Its
-:meth:`RunSpec.key` hashes all of that together with the source code that computes
+``RunSpec.key`` hashes all of that together with the source code that computes
 the numbers, so a cached run is reused only while neither changed.
 
-The command line and the studies build specs with :func:`build_spec`, which applies
+The command line and the studies build specs with ``build_spec``, which applies
 three layers in this order (each later one wins):
 
-1. the defaults: :class:`~ngt_fullcar.parameters.ModelParams` and the FDA preset of the
+1. the defaults: ``ngt_fullcar.parameters.ModelParams`` and the FDA preset of the
    case (Table 5.1);
 2. a TOML file of overrides (tables ``[vehicle]``, ``[track]``, ..., ``[fda]``);
 3. explicit flags (``--speed-kmh``, ``--duration-s``, ``--seed``, ...), given as a nested
@@ -163,7 +163,7 @@ class RunSpec:
 
     @classmethod
     def from_dict(cls, d: dict) -> "RunSpec":
-        """Inverse of :meth:`to_dict`."""
+        """Inverse of ``to_dict``."""
         return cls(ModelParams.from_dict(d["params"]), d["case"], d["fda_mode"], d.get("fmu"))
 
     def key(self) -> str:
@@ -192,7 +192,7 @@ def build_spec(case: str | int = "baseline", fda_mode: str = "native", *,
     fda_mode : {"native", "fmu"}
         Ignored for the baseline.
     toml : dict, optional
-        Tables read from a parameter file (:func:`ngt_fullcar.paramtools.read_toml`).
+        Tables read from a parameter file (``ngt_fullcar.paramtools.read_toml``).
         ``[fda]`` changes the case's preset; for the baseline it is an error.
     flags : dict, optional
         Nested SI values from the command line, e.g. ``{"run": {"speed": 111.1}}``.

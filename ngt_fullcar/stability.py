@@ -1,6 +1,6 @@
 """Hunting stability of the car in 3-D from the eigenvalues of its linear model.
 
-The linear model (:func:`ngt_fullcar.linear.assemble` of the 3-D description) depends on
+The linear model (``ngt_fullcar.linear.assemble`` of the 3-D description) depends on
 the speed through the creep forces (damping f/v). At each speed its eigenvalues are
 those of the state matrix; the car is stable while every real part is negative. The
 **linear critical speed** is the lowest speed where the least-damped eigenvalue crosses
@@ -40,7 +40,7 @@ def state_matrix(sysm: LinearSystem) -> np.ndarray:
 
 @dataclass
 class Eigen:
-    """The eigenvalues of the car at one speed (below :data:`MAX_OMEGA`), least damped first."""
+    """The eigenvalues of the car at one speed (below ``MAX_OMEGA``), least damped first."""
 
     speed: float
     lam: np.ndarray
@@ -60,7 +60,7 @@ def eigen(veh: Vehicle, speed: float) -> Eigen:
     Parameters
     ----------
     veh : Vehicle
-        A description of the car in 3-D (:func:`ngt_fullcar.vehicle.describe`).
+        A description of the car in 3-D (``ngt_fullcar.vehicle.describe``).
     speed : float
         [m/s], > 0.
     """

@@ -1,9 +1,9 @@
 """Parameter sweeps: ``SECTION.NAME=START:STOP:COUNT`` or ``SECTION.NAME=V1,V2,...``.
 
-:func:`parse_set` reads the grammar and :func:`apply_setting` sets one value on a
-:class:`~ngt_fullcar.spec.RunSpec`. Values keep the type of their field: an integer
+``parse_set`` reads the grammar and ``apply_setting`` sets one value on a
+``ngt_fullcar.spec.RunSpec``. Values keep the type of their field: an integer
 field (``run.seed``) takes integers, a float field any number. The size of a sweep is
-limited (:data:`MAX_VALUES`), so that a typo cannot start a billion runs.
+limited (``MAX_VALUES``), so that a typo cannot start a billion runs.
 """
 
 from __future__ import annotations

@@ -1,11 +1,11 @@
 """Wheel-rail contact mechanics: the Hertz ellipse and Kalker's linear creep coefficients.
 
-* :func:`hertz_ellipse`: the semi-axes of the elliptical Hertz contact from the normal
+* ``hertz_ellipse``: the semi-axes of the elliptical Hertz contact from the normal
   load and the principal relative curvatures (the exact solution with complete elliptic
   integrals);
-* :func:`kalker_coefficients`: C11, C22, C23, C33 of Kalker's linear theory against the
+* ``kalker_coefficients``: C11, C22, C23, C33 of Kalker's linear theory against the
   ellipse ratio and Poisson's ratio (his table, interpolated);
-* :func:`creep_coefficients`: f11 = G a b C11, f22 = G a b C22, f23 = G (ab)^1.5 C23,
+* ``creep_coefficients``: f11 = G a b C11, f22 = G a b C22, f23 = G (ab)^1.5 C23,
   f33 = G (ab)^2 C33 at a wheel's normal load.
 
 Linear theory (forces on the wheel, Kalker 1967/1990): F_x = -f11 xi_x,

@@ -77,7 +77,8 @@ SETS = {
                  "contact element": "ngt_fullcar.model.elements.wheelset_contact"},
         tests=["tests/test_lateral.py", "tests/test_vehicle.py", "tests/test_parameters.py",
                "tests/test_reference_values.py", "tests/test_linear.py",
-               "tests/test_linear_network.py", "tests/test_model_fullcar.py"],
+               "tests/test_linear_network.py", "tests/test_model_fullcar.py",
+               "tests/test_stability_scan.py", "tests/test_yaw_fda.py"],
         target=0.90, stem="mutation_lateral"),
 }
 #: how mutmut marks a module-level function (".x_f") and a method (".xǁClassǁf") in a mutant's name
@@ -94,6 +95,8 @@ EQUIVALENT = [
     (r"asarray\(\w+, float\)", r"asarray\(\w+, (None|)\)",
      "dtype float dropped: the inputs are floats or ints, promoted to float either way"),
     (r'float\("nan"\)', r'float\("NAN"\)', 'float("NAN") is nan: the parse is case-insensitive'),
+    (r'complex\("nan"\)', r'complex\("NAN"\)',
+     'complex("NAN") is nan: the parse is case-insensitive'),
     (r"\* one\b", r"/ one\b", "one is an array of ones: x / 1 = x * 1"),
     (r"'%\.\d+f'", r"'%\.\d+F'", "%F prints finite numbers exactly as %f (they differ only "
      "for inf and nan, which the section table never holds)"),

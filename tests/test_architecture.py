@@ -30,7 +30,7 @@ LAYERS = [
     ("runner", "sweep"),
     ("studies",),
     ("render",),
-    ("results", "bench"),
+    ("results", "bench", "api"),
     ("commands",),
     ("cli", "__main__"),
 ]

@@ -268,6 +268,57 @@ def test_a_killed_worker_costs_one_retry_and_the_study_finishes(tmp_path):
     assert len((tmp_path / "o" / "sweep.csv").read_text().splitlines()) == 5
 
 
+def _children(pid: int) -> list[int]:
+    """The pool workers among the child processes of ``pid`` (Linux /proc; not
+    multiprocessing's resource tracker)."""
+    out = []
+    for task in Path(f"/proc/{pid}/task").glob("*"):
+        try:
+            kids = [int(c) for c in (task / "children").read_text().split()]
+        except OSError:
+            continue
+        for c in kids:
+            try:
+                cmd = Path(f"/proc/{c}/cmdline").read_bytes()
+            except OSError:
+                continue
+            if b"spawn_main" in cmd and b"resource_tracker" not in cmd:
+                out.append(c)
+    return out
+
+
+@pytest.mark.slow
+def test_a_killed_idle_worker_does_not_hang_the_study(tmp_path):
+    """Three runs of different length on two workers: when one worker has finished and
+    waits idle beside the last run, SIGKILL it. The broken pool is torn down (its other worker killed, joined
+    with a timeout) and the unfinished run retried: the study ends, exit 0, within the
+    timeout (before the fix it hung in 2 of 3 tries)."""
+    cache = tmp_path / "cache"
+    # the baseline and 8, 64, 120 s simulated: the last runs on long after the others have
+    # ended, so that its sibling waits idle (a finished run's lock file is empty)
+    proc = subprocess.Popen(CLI + ["sweep", "--case", "1", "--set", "run.duration=8:120:3",
+                                   "--jobs", "2", "--cache", str(cache),
+                                   "--out", str(tmp_path / "o")],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    t0, victim = time.time(), None
+    while time.time() - t0 < 240 and victim is None:
+        assert proc.poll() is None, proc.communicate()
+        done = {d.name for d in cache.glob("*") if (d / "summary.json").exists()} \
+            if cache.exists() else set()
+        busy = [p for p in _lock_holders(cache) if _alive(p)] if (cache / "locks").exists() else []
+        idle = [c for c in _children(proc.pid) if c not in busy and _alive(c)]
+        if len(done) >= 2 and len(busy) == 1 and idle:
+            victim = idle[0]
+        time.sleep(0.05)
+    if victim is None:
+        pytest.fail("never saw an idle worker beside a busy one")
+    os.kill(victim, signal.SIGKILL)
+    out, err = proc.communicate(timeout=180)
+    assert proc.returncode == 0, err
+    assert "Traceback" not in err
+    assert len((tmp_path / "o" / "sweep.csv").read_text().splitlines()) == 4
+
+
 @pytest.mark.slow
 def test_workers_die_with_their_parent(tmp_path):
     cache = tmp_path / "cache"
@@ -410,3 +461,53 @@ def test_fuzz_csv_files(tmp_path_factory, content):
         read_csv_columns(f, "t", None)
     except UserError:
         pass
+
+
+# --------------------------------------------------------------------------
+# parameter files that are not files, too big or too deep
+# --------------------------------------------------------------------------
+
+@pytest.mark.parametrize("make, needle", [
+    (lambda d: "/dev/zero", "is a device"),
+    (lambda d: _fifo(d), "is a FIFO"),
+    (lambda d: _write(d / "big.toml", "# " + "x" * (1 << 20) + "\n"), "bytes: must be <="),
+    (lambda d: _write(d / "deep.toml", "a = " + "[" * 500 + "]" * 500 + "\n"), "nests"),
+])
+def test_parameter_files_that_cannot_be_one_are_one_line(tmp_path, make, needle):
+    """--params /dev/zero once grew to 7.9 GB in 8 s; now each of these is one line and
+    exit 2 within seconds, before any computing."""
+    path = make(tmp_path)
+    r = subprocess.run(CLI + ["run", "--params", str(path), "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and needle in lines[0] and "Traceback" not in r.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def _write(path: Path, text: str) -> Path:
+    path.write_text(text)
+    return path
+
+
+def _fifo(d: Path) -> Path:
+    p = d / "params.fifo"
+    os.mkfifo(p)
+    return p
+
+
+def test_a_scheduler_without_workers_gives_up_in_one_line(tmp_path):
+    """A Dask scheduler with no worker: after the stall time (here 2 s) the study stops with
+    RunFailed naming the scheduler and what to do, instead of waiting for ever."""
+    distributed = pytest.importorskip("dask.distributed")
+    from ngt_fullcar.errors import RunFailed
+    with distributed.LocalCluster(n_workers=0, processes=False, dashboard_address=None) as cl:
+        with distributed.Client(cl) as client:
+            runner = Runner(Cache(tmp_path / "cache"), 1, client, progress=False)
+            runner.stall_s = 2.0
+            spec = RunSpec.for_case("baseline", params=ModelParams.from_dict(
+                {"run": {"duration": 6.0}}))
+            t0 = time.time()
+            with pytest.raises(RunFailed, match="no worker for 2 s with 1 runs left"):
+                runner.run([spec])
+            assert time.time() - t0 < 30

@@ -745,3 +745,24 @@ def test_actuator_power_is_the_rate_of_the_mass_matrix(alpha, alpha_dot, v_c, v_
     v = np.array([v_c, v_pi])
     assert_allclose(F.actuator_power(f, alpha, alpha_dot, v_c, v_pi),
                     -0.5 * alpha_dot * v @ dM @ v, rtol=1e-7, err_msg="actuator power")
+
+
+def test_derived_quantities_against_the_study_by_hand():
+    """Every quantity the report shows, from the study's formulas written out for case 5
+    (alpha 100, R 71 mm, S 0.73 m, beta 0.72, rho 880, m_pi 0.2 kg, k_pi 140 kN/m), not
+    from the properties they are built of; m_F also against Table 5.1's 0.04 kg."""
+    d = CASE5.derived()
+    A = math.pi * 0.071 ** 2                       # wide section
+    l_ = 0.73 / (1 + 2 * 0.72)                     # S = 2 L + l, L = beta l
+    mF = 880 * (A / 100) * l_                      # rho a l
+    zeta = 0.44 + (1 - 1 / 100) ** 2
+    hand = {"A_m2": A, "a_m2": A / 100, "l_m": l_, "L_m": 0.72 * l_, "m_F_kg": mF,
+            "sum_zeta": zeta, "C_q_Ns2_m2": 0.5 * 880 * 100 ** 2 * zeta * A,
+            "plunger_effective_mass_kg": 0.2 + mF * (100 ** 2 + 2 * 100 * 0.72),
+            "inerter_constant_kg": mF * 100 * 99,
+            "car_added_mass_kg": mF * 99 ** 2 * (0.2 + 2 * mF * 100 * 0.72)
+            / (0.2 + mF * (100 ** 2 + 144)),
+            "tuning_frequency_Hz": math.sqrt(140e3 / (0.2 + mF * (100 ** 2 + 144))) / (2 * math.pi)}
+    for key, val in hand.items():
+        assert_allclose(d[key], val, rtol=1e-12, err_msg=key)
+    assert_allclose(d["m_F_kg"], 0.04, atol=0.005)       # Table 5.1 gives two decimals

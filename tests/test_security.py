@@ -298,3 +298,46 @@ def test_a_fifo_is_named_as_a_fifo(tmp_path):
         check_fmu(fifo)
     with pytest.raises(FMUError, match="is a device"):
         check_fmu("/dev/zero")
+
+
+# --------------------------------------------------------------------------
+# a wrong FMU does not run silently (first-use harmonic check)
+# --------------------------------------------------------------------------
+
+def _swapped(fmu_file: Path, dst: Path) -> Path:
+    """Our FMU with the value references of the car and frame force outputs swapped."""
+    with zipfile.ZipFile(fmu_file) as z:
+        md = z.read("modelDescription.xml").decode()
+    md = (md.replace('name="carforce_out" valueReference="20"', 'name="carforce_out" valueReference="X"')
+            .replace('name="frameforce_out" valueReference="21"',
+                     'name="frameforce_out" valueReference="20"')
+            .replace('name="carforce_out" valueReference="X"', 'name="carforce_out" valueReference="21"'))
+    assert 'name="frameforce_out" valueReference="20"' in md
+    return _copy_fmu(fmu_file, dst, replace={"modelDescription.xml": md.encode()})
+
+
+def test_a_wrong_fmu_is_refused_on_first_use(tmp_path, fmu_file, monkeypatch):
+    """Swapped output references: the harmonic check finds the forces wrong by order 1
+    (against 1 % allowed) and refuses in one line naming the check and the way around it;
+    our own FMU passes (error 1e-6), and its pass is remembered by the file's digest."""
+    from ngt_fullcar.commands import common
+    monkeypatch.setenv("NGT_CACHE_DIR", str(tmp_path / "cache"))
+    bad = _swapped(fmu_file, tmp_path / "swapped.fmu")
+    with pytest.raises(FMUError, match="failed its first-use check.*--skip-fmu-check") as exc:
+        common.checked_fmu(bad)
+    assert float(str(exc.value).split("differ from the FDA equations by ")[1].split(" ")[0]) > 0.3
+    assert not list((tmp_path / "cache" / "fmu_checks").glob("*.json"))   # a failure is not kept
+    assert common.checked_fmu(bad, skip_check=True) == str(bad)           # the user's choice
+    good = common.first_use_check(fmu_file)
+    assert good["max_relative_error"] < 1e-4 and not good["cached"]
+    assert common.first_use_check(fmu_file)["cached"]
+
+
+def test_the_cli_refuses_a_wrong_fmu_in_one_line(tmp_path, fmu_file):
+    bad = _swapped(fmu_file, tmp_path / "swapped.fmu")
+    env = {**os.environ, "NGT_CACHE_DIR": str(tmp_path / "cache")}
+    r = subprocess.run(CLI + ["run", "--case", "2", "--fda", "fmu", "--fmu", str(bad),
+                              "--duration-s", "2", "--out", str(tmp_path / "o")],
+                       capture_output=True, text=True, timeout=300, env=env)
+    line = one_line(r, "first-use check")
+    assert "swapped.fmu" in line and not (tmp_path / "o" / "summary.json").exists()

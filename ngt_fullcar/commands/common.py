@@ -1,6 +1,6 @@
 """Options and spec building shared by the commands that run the full car.
 
-A spec is built in three layers (:func:`ngt_fullcar.spec.build_spec`): the defaults,
+A spec is built in three layers (``ngt_fullcar.spec.build_spec``): the defaults,
 then ``--params FILE.toml``, then the flags given on the command line. A flag that is
 not given does not override the TOML file.
 """
@@ -8,16 +8,24 @@ not given does not override the TOML file.
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import shlex
 import sys
+from pathlib import Path
+
+import numpy as np
 
 from ..constants import KMH
 from ..errors import ParameterError
-from ..model.fda_fmu import check_fmu
+from ..errors import FMUError
+from ..fda import PRESETS, preset
+from ..io import atomic_write_json
+from ..model.fda_fmu import check_fmu, reference_check
 from ..parameters import (CREEP_LAWS, LATERAL_DAMPERS, PROFILES, VEHICLES, YAW_DAMPERS,
                           ModelParams)
 from ..paramtools import read_toml
-from ..spec import RunSpec, build_spec
+from ..spec import RunSpec, build_spec, file_digest, normalize_case
 
 #: flag -> (section, field, factor to SI)
 RUN_FLAGS = {"speed_kmh": ("run", "speed", 1 / KMH), "duration_s": ("run", "duration", 1.0),
@@ -146,6 +154,20 @@ def name_flags(exc: ParameterError) -> ParameterError:
     return exc
 
 
+def _default_orifice(case, toml: dict | None, flags: dict) -> None:
+    """``--variant orifice`` without a diameter (neither ``--orifice-d-mm`` nor
+    ``fda.orifice_d`` in the file): the channel's own diameter, the orifice that changes
+    nothing of the bore and adds only the plate's loss (in place)."""
+    f = flags.get("fda", {})
+    tf = (toml or {}).get("fda", {})
+    if (f.get("variant", tf.get("variant")) != "orifice" or "orifice_d" in f or "orifice_d" in tf
+            or normalize_case(case) == "baseline"):
+        return
+    geo = {k: v for k, v in tf.items() if k in ("alpha", "R")}
+    flags.setdefault("fda", {})["orifice_d"] = preset(normalize_case(case)).replace(
+        **geo).channel_diameter
+
+
 def spec_from_args(args, case="baseline", fda_mode: str = "native", fmu=None,
                    toml: dict | None = None) -> RunSpec:
     """defaults (or the ``--vehicle`` preset) -> ``--params`` (or ``toml``, tables already
@@ -154,9 +176,11 @@ def spec_from_args(args, case="baseline", fda_mode: str = "native", fmu=None,
     if getattr(args, "vehicle", None):
         vp, lp = VEHICLES[args.vehicle]
         base = ModelParams(vehicle=vp, lateral=lp)
+    toml = toml if toml is not None else toml_from_args(args)
+    flags = flags_from_args(args)
     try:
-        spec = build_spec(case, fda_mode, toml=toml if toml is not None else toml_from_args(args),
-                          flags=flags_from_args(args), fmu=fmu, base=base)
+        _default_orifice(case, toml, flags)
+        spec = build_spec(case, fda_mode, toml=toml, flags=flags, fmu=fmu, base=base)
     except ParameterError as exc:
         raise name_flags(exc) from None
     if not spec.params.lateral.three_d:
@@ -167,9 +191,81 @@ def spec_from_args(args, case="baseline", fda_mode: str = "native", fmu=None,
     return spec
 
 
-def checked_fmu(path) -> str | None:
-    """The ``--fmu`` file, checked before any computing (None: ours)."""
+#: the first-use check of a user's FMU: the harmonic test of ``fmu check`` on case 5,
+#: shortened, and the largest relative error it accepts. [A] 1 %: a swapped value
+#: reference, a wrong sign or unit gives errors of order 1; a correct FMU with another
+#: integrator stays far below (ours: 1e-6 at this step)
+FIRST_USE_CHECK = {"duration": 0.5, "dt": 2e-4, "tol": 0.01}
+
+
+def fmu_check_cache() -> Path:
+    """Where passed first-use checks are remembered, by the FMU's digest:
+    ``$NGT_CACHE_DIR/fmu_checks`` or ``~/.cache/ngt_fullcar/fmu_checks``."""
+    base = os.environ.get("NGT_CACHE_DIR")
+    return (Path(base) if base else Path.home() / ".cache" / "ngt_fullcar") / "fmu_checks"
+
+
+def first_use_check(path) -> dict:
+    """The harmonic check of an FMU against the reference equations, once per FMU file
+    (cached by its digest); a one-line FMUError if it fails.
+
+    Parameters
+    ----------
+    path : path
+        The FMU (already through ``check_fmu``).
+
+    Returns
+    -------
+    dict
+        ``{"digest", "max_relative_error", "tolerance", "cached"}``.
+    """
+    digest = file_digest(path)
+    mark = fmu_check_cache() / f"{digest}.json"
+    try:
+        rec = json.loads(mark.read_text())
+        if rec.get("digest") == digest and rec.get("max_relative_error", 1.0) <= rec.get("tolerance", 0):
+            return {**rec, "cached": True}
+    except (OSError, ValueError, AttributeError):
+        pass
+    c = FIRST_USE_CHECK
+    try:
+        err = float(np.max(reference_check(path, [PRESETS["case5"]], duration=c["duration"],
+                                           dt=c["dt"])))
+    except FMUError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - any failure of a foreign binary: one line
+        raise FMUError(f"FMU {str(path)!r} failed its first-use check (the harmonic test of "
+                       f"'ngt-fullcar fmu check'): {type(exc).__name__}: "
+                       f"{str(exc).splitlines()[0] if str(exc) else ''}") from None
+    if not (err <= c["tol"]):
+        raise FMUError(f"FMU {str(path)!r} failed its first-use check: its forces differ from the "
+                       f"FDA equations by {err:.3g} (relative, allowed {c['tol']:g}) in the harmonic "
+                       "test; see 'ngt-fullcar fmu check', or give --skip-fmu-check to run it anyway")
+    rec = {"digest": digest, "max_relative_error": err, "tolerance": c["tol"]}
+    try:
+        mark.parent.mkdir(parents=True, exist_ok=True)
+        atomic_write_json(mark, rec)
+    except OSError:
+        pass           # an unwritable cache: the check runs again next time
+    return {**rec, "cached": False}
+
+
+def checked_fmu(path, skip_check: bool = False) -> str | None:
+    """The ``--fmu`` file, checked before any computing (None: ours): its archive and
+    description, then on first use the harmonic check (unless ``skip_check``)."""
     if path is None:
         return None
     check_fmu(path)
+    if not skip_check:
+        first_use_check(path)
     return str(path)
+
+
+def add_fmu_options(p) -> None:
+    """``--fmu`` and ``--skip-fmu-check``."""
+    p.add_argument("--fmu", default=None, metavar="PATH",
+                   help="FMU to use with --fda fmu (default: ours); checked against the FDA "
+                        "equations on its first use")
+    p.add_argument("--skip-fmu-check", action="store_true",
+                   help="run --fmu without its first-use harmonic check (at your own risk: a "
+                        "wrong FMU then gives wrong numbers)")

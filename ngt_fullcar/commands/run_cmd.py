@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import argparse
 
-from ..render.plots import run_figures
+from ..render.plots import label, run_figures
 from ..runner import check_writable
 from ..simulate import check_resources, run
-from .common import add_run_options, checked_fmu, command_line, spec_from_args
+from .common import (add_fmu_options, add_run_options, checked_fmu, command_line,
+                     spec_from_args)
 
 HELP = """\
 Simulate the NGT full car (Exudyn) on Test Track 3 and write DIR/summary.json,
@@ -35,8 +36,7 @@ def register(sub) -> None:
                    help="baseline, or 1..5 for the FDA designs of Table 5.1 (default baseline)")
     p.add_argument("--fda", default="native", choices=("native", "fmu"),
                    help="FDA as native Exudyn element or as FMU (default native)")
-    p.add_argument("--fmu", default=None, metavar="PATH",
-                   help="an FMU with our variable names (default: ours, built when needed)")
+    add_fmu_options(p)
     p.add_argument("--python-callbacks", action="store_true",
                    help="Python user functions instead of symbolic (C++) ones: slow, for debugging")
     p.add_argument("--out", default="out/run", metavar="DIR", help="output folder (default out/run)")
@@ -46,7 +46,7 @@ def register(sub) -> None:
 
 
 def main(args) -> int:
-    fmu = checked_fmu(args.fmu) if args.fda == "fmu" else None
+    fmu = checked_fmu(args.fmu, args.skip_fmu_check) if args.fda == "fmu" else None
     spec = spec_from_args(args, args.case, args.fda, fmu)
     check_resources(spec)
     out = check_writable(args.out, "--out")
@@ -57,7 +57,7 @@ def main(args) -> int:
         run_figures(res, out, command_line())
     res.save(out)
     s = res.summary
-    print(f"{s['case']} ({s['fda']}): rms acc z centre {s['rms_acc_z_m_s2']['centre']:.4f} m/s^2 "
+    print(f"{label(s)}: rms acc z centre {s['rms_acc_z_m_s2']['centre']:.4f} m/s^2 "
           f"(dynamic {s['rms_acc_z_dyn_m_s2']['centre']:.4f}), Wz {s['wz']['centre']:.3f}, "
           f"wheel force {s['min_wheel_force_N'] / 1e3:.1f}..{s['max_wheel_force_N'] / 1e3:.1f} kN, "
           f"wall {s['wall_time_s']:.1f} s -> {out / 'summary.json'}")

@@ -9,7 +9,8 @@ from ..runner import Runner, check_writable
 from ..studies import parameter_sweep as study
 from ..sweep import MAX_VALUES, parse_set
 from ..simulate import check_resources
-from .common import add_run_options, checked_fmu, command_line, spec_from_args
+from .common import (add_fmu_options, add_run_options, checked_fmu, command_line,
+                     spec_from_args)
 from .table52_cmd import add_runner_options
 
 HELP = """\
@@ -35,7 +36,7 @@ def register(sub) -> None:
                        description=HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--case", default="2", help="1..5 (Table 5.1), or baseline (default 2)")
     p.add_argument("--fda", default="native", choices=("native", "fmu"), help="FDA implementation")
-    p.add_argument("--fmu", default=None, metavar="PATH", help="FMU to use with --fda fmu (default: ours)")
+    add_fmu_options(p)
     p.add_argument("--set", required=True, dest="spec", metavar="SECTION.NAME=RANGE",
                    help="the parameter and its values, e.g. fda.k_pi=20e3:400e3:20")
     p.add_argument("--max-runs", type=int, default=MAX_VALUES,
@@ -47,7 +48,7 @@ def register(sub) -> None:
 
 
 def main(args) -> int:
-    spec = spec_from_args(args, args.case, args.fda, checked_fmu(args.fmu) if args.fda == "fmu" else None)
+    spec = spec_from_args(args, args.case, args.fda, checked_fmu(args.fmu, args.skip_fmu_check) if args.fda == "fmu" else None)
     name, values = parse_set(args.spec, args.max_runs)
     runner = Runner(args.cache, args.jobs, args.scheduler)
     runner.check()

@@ -9,7 +9,8 @@ from ..runner import Runner, check_writable
 from ..studies import table52 as study
 from ..simulate import check_resources
 from ..spec import RunSpec
-from .common import add_run_options, checked_fmu, command_line, spec_from_args, toml_from_args
+from .common import (add_fmu_options, add_run_options, checked_fmu, command_line,
+                     spec_from_args, toml_from_args)
 
 HELP = """\
 Run the baseline and the five FDA designs of Table 5.1 on Test Track 3 (440 km/h,
@@ -54,8 +55,10 @@ def register(sub) -> None:
                         "'all' runs every --modes entry for every seed)")
     p.add_argument("--quick", action="store_true",
                    help="1 seed, 20 s, native only: checks the whole chain in about a minute")
-    p.add_argument("--fmu", default=None, metavar="PATH", help="FMU to use (default: ours)")
-    p.add_argument("--out", default="results", metavar="DIR", help="output folder (default results)")
+    add_fmu_options(p)
+    p.add_argument("--out", default=None, metavar="DIR",
+                   help="output folder (default results; out/table52-quick with --quick, so "
+                        "that a check never overwrites the committed results)")
     p.add_argument("--no-report", action="store_true", help="skip the HTML report")
     add_runner_options(p)
     add_run_options(p, seed=False)
@@ -73,7 +76,7 @@ def config_from_args(args) -> study.Table52Config:
     spec = spec_from_args(args, "baseline", toml={k: v for k, v in toml.items() if k != "fda"})
     modes = tuple(m.strip() for m in args.modes.split(",") if m.strip())
     mc = None if args.mc_modes == "all" else tuple(m.strip() for m in args.mc_modes.split(",") if m.strip())
-    fmu = checked_fmu(args.fmu) if "fmu" in modes else None
+    fmu = checked_fmu(args.fmu, args.skip_fmu_check) if "fmu" in modes else None
     cfg = study.Table52Config(params=spec.params, fda_overrides=toml.get("fda"), seeds=args.seeds,
                               modes=modes, mc_modes=mc, fmu=fmu, command=command_line())
     check_resources(RunSpec(cfg.params.replace(fda=None)))
@@ -84,7 +87,7 @@ def main(args) -> int:
     cfg = config_from_args(args)
     runner = Runner(args.cache, args.jobs, args.scheduler)
     runner.check()
-    out = check_writable(args.out, "--out")
+    out = check_writable(args.out or ("out/table52-quick" if args.quick else "results"), "--out")
     result = study.compute(cfg, runner)
     stem = study.stem_for(cfg.params)
     flex = stem != "table_5_2"

@@ -2,16 +2,16 @@
 
 Three modules along its three jobs, all re-exported here:
 
-* :mod:`~ngt_fullcar.linear.lti`: the LTI machinery (:class:`LinearSystem`, modes,
+* ``ngt_fullcar.linear.lti``: the LTI machinery (``LinearSystem``, modes,
   frequency responses, state space and the exact zero-order-hold discretization);
-* :mod:`~ngt_fullcar.linear.assembly`: the quarter cars, and :func:`assemble`, the
-  linear interpreter of a vehicle description (:func:`full_car` for the NGT car);
-* :mod:`~ngt_fullcar.linear.spectral`: transfer from track profiles, rms under track
+* ``ngt_fullcar.linear.assembly``: the quarter cars, and ``assemble``, the
+  linear interpreter of a vehicle description (``full_car`` for the NGT car);
+* ``ngt_fullcar.linear.spectral``: transfer from track profiles, rms under track
   spectra, the quasi-linear FDA.
 
 These models are the independent references for the Exudyn models: they are
-assembled here from the same parameter sets (:mod:`ngt_fullcar.parameters`,
-:mod:`ngt_fullcar.fda`) but with their own kinematics, so that eigenvalues and
+assembled here from the same parameter sets (``ngt_fullcar.parameters``,
+``ngt_fullcar.fda``) but with their own kinematics, so that eigenvalues and
 frequency-domain rms can be compared with the time-domain results.
 
 Conventions (docs/architecture.md)
@@ -32,7 +32,7 @@ Conventions (docs/architecture.md)
 Everything is written as ``M q'' + C(omega) q' + K q = (B_u + j w B_v - w^2 B_a) u``
 for the rail inputs u; the frequency-dependent part of C is ``c_fda(omega) D_fda``.
 Gravity is not in these equations (they are about the static equilibrium); the
-static check uses :attr:`LinearSystem.gravity` separately. Gravity on the FDA fluid
+static check uses ``LinearSystem.gravity`` separately. Gravity on the FDA fluid
 and plunger is neglected, as in the study.
 """
 

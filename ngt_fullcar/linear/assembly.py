@@ -1,6 +1,6 @@
 """Assembly of linear systems: the quarter cars, and the full car from its description.
 
-:func:`assemble` is the linear interpreter of a :class:`~ngt_fullcar.vehicle.Vehicle`:
+``assemble`` is the linear interpreter of a ``ngt_fullcar.vehicle.Vehicle``:
 it numbers the free coordinates of the bodies, then the internal coordinates of the
 elements (track, then plungers), then the modal coordinates of a flexible car body, and
 writes each element's M, C, K and input terms with its own, linearized point
@@ -271,7 +271,7 @@ def rail_quarter_car_track(car: RailQuarterCar, fda: FDAParams | None = None, *,
     spring 2 k_contact per wheelset, as in the full car; below 20 Hz the two
     differ by far less than 1 %.
 
-    DOFs: those of :func:`rail_quarter_car` (``placement`` as there), then
+    DOFs: those of ``rail_quarter_car`` (``placement`` as there), then
     ``z_s`` (spring contact only) and ``z_bal``.
     """
     track = track or TrackModelParams()
@@ -362,7 +362,7 @@ _GROUP = {("carbody", "z"): "carbody bounce", ("carbody", "pitch"): "carbody pit
 
 
 class _Assembly:
-    """Bookkeeping of :func:`assemble`: DOF numbering, matrices, point kinematics."""
+    """Bookkeeping of ``assemble``: DOF numbering, matrices, point kinematics."""
 
     def __init__(self, veh: Vehicle):
         self.veh = veh
@@ -442,7 +442,7 @@ def assemble(veh: Vehicle, c_fda: CFda = 0.0, speed: float | None = None) -> Lin
     Parameters
     ----------
     veh : Vehicle
-        A description (:func:`ngt_fullcar.vehicle.describe`).
+        A description (``ngt_fullcar.vehicle.describe``).
     c_fda : float or callable
         The FDAs' linear damping [N s/m], constant or a function of omega.
     speed : float, optional
@@ -611,7 +611,7 @@ def _wheelset_contact(asm: "_Assembly", e: WheelsetContact, rail: dict, inputs: 
 
     Per wheel s = +1 (left), -1 (right), at the contact point (0, s b0, -r0) of the
     wheelset (linear theory, the forces of
-    :class:`~ngt_fullcar.vehicle.elements.WheelsetContact`):
+    ``ngt_fullcar.vehicle.elements.WheelsetContact``):
 
     * normal load N = N0 + k d (+ c d'), d = z_rail + w - z - s b0 phi + s lam (y - y_r),
       acting up on the wheelset (z, and roll with the arm s b0), down on the rail;
@@ -692,8 +692,8 @@ def full_car(vehicle: VehicleParams | None = None, track: TrackModelParams | Non
              c_fda: CFda = 0.0, carbody: CarbodyParams | None = None) -> LinearSystem:
     """Linear full car: car body on two bogies, four wheelsets, track model B under each.
 
-    The NGT car's description (:func:`ngt_fullcar.vehicle.describe`, vertical model) read
-    by :func:`assemble`. With ``carbody`` flexible the car body's modal coordinates
+    The NGT car's description (``ngt_fullcar.vehicle.describe``, vertical model) read
+    by ``assemble``. With ``carbody`` flexible the car body's modal coordinates
     ``carbody_bending1``, ... are added; ``fda`` puts an FDA at each secondary point
     (plungers ``plunger_FL``, ``_FR``, ``_RL``, ``_RR``).
 
@@ -707,7 +707,7 @@ def full_car(vehicle: VehicleParams | None = None, track: TrackModelParams | Non
     Returns
     -------
     LinearSystem
-        See :func:`assemble` for its DOFs, inputs and outputs.
+        See ``assemble`` for its DOFs, inputs and outputs.
     """
     p = ModelParams(vehicle=vehicle or VehicleParams(), track_model=track or TrackModelParams(),
                     contact=contact or ContactParams(), fda=fda,

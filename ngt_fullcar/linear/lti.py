@@ -1,8 +1,8 @@
 """LTI machinery: the linear system, its modes, frequency responses and discretization.
 
-A :class:`LinearSystem` is ``M q'' + (C + c_fda(w) D_fda) q' + K q = (B_u + j w B_v -
+A ``LinearSystem`` is ``M q'' + (C + c_fda(w) D_fda) q' + K q = (B_u + j w B_v -
 w^2 B_a) u`` for the rail inputs u, with named outputs. The assemblies of
-:mod:`ngt_fullcar.linear.assembly` make them; :mod:`ngt_fullcar.linear.spectral` turns
+``ngt_fullcar.linear.assembly`` make them; ``ngt_fullcar.linear.spectral`` turns
 them into rms values under track spectra.
 """
 
@@ -29,7 +29,7 @@ class Output:
 
     ``q``/``u`` are rows over the DOFs/inputs; ``qd``/``ud`` (optional) add
     velocity-level terms (e.g. a damper force), ``qdd``/``udd`` acceleration-level
-    terms (e.g. an inertia force). :func:`output_response` then multiplies by
+    terms (e.g. an inertia force). ``output_response`` then multiplies by
     (j w)^p for velocity (p=1) or acceleration (p=2).
     """
 
@@ -193,7 +193,7 @@ def static_deflection(sysm: LinearSystem) -> np.ndarray:
 
 @dataclass
 class Modes:
-    """Result of :func:`modal_analysis` / :func:`damped_modes`.
+    """Result of ``modal_analysis`` / ``damped_modes``.
 
     Attributes
     ----------
@@ -302,7 +302,7 @@ def _dynamic_system(sysm: LinearSystem, omega) -> tuple[np.ndarray, np.ndarray]:
     return Z, F
 
 class LowRankResponse:
-    """:func:`frequency_response` for many constant FDA dampings c, one solve in all.
+    """``frequency_response`` for many constant FDA dampings c, one solve in all.
 
     The FDA damping matrix is D_fda = P P^T with P of rank r (the number of FDAs: each
     FDA adds one term d d^T). With the dynamic stiffness Z0 at the first damping c0,
@@ -358,8 +358,8 @@ def outputs_response(sysm: LinearSystem, omega, outputs: Sequence[str | Output],
                      kind: str = "displacement", H: np.ndarray | None = None) -> np.ndarray:
     """Transfer from each input to several outputs at once, (n_omega, n_out, n_in) complex.
 
-    The same as :func:`output_response` per output, as one batched product with the
-    frequency response (``H``: a precomputed :func:`frequency_response`, else computed).
+    The same as ``output_response`` per output, as one batched product with the
+    frequency response (``H``: a precomputed ``frequency_response``, else computed).
     """
     os_ = [sysm.outputs[o] if isinstance(o, str) else o for o in outputs]
     w = np.atleast_1d(np.asarray(omega, float))
@@ -376,7 +376,7 @@ def output_response(sysm: LinearSystem, omega, output: str | Output,
     """Transfer from each input to one output, (n_omega, n_in) complex.
 
     ``kind`` multiplies by (j w)^p: "displacement" p=0, "velocity" 1, "acceleration" 2.
-    ``H`` can pass a precomputed :func:`frequency_response`.
+    ``H`` can pass a precomputed ``frequency_response``.
     """
     return outputs_response(sysm, omega, [output], kind, H)[:, 0, :]
 

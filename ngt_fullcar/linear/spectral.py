@@ -1,7 +1,7 @@
 """Spectral and quasi-linear analysis: profile transfer, rms under track spectra, the FDA.
 
-Frequency-domain integrals of the responses of :mod:`ngt_fullcar.linear.lti` under the
-spectra of :mod:`ngt_fullcar.track`, and the quasi-linear (equivalent-damping) FDA of
+Frequency-domain integrals of the responses of ``ngt_fullcar.linear.lti`` under the
+spectra of ``ngt_fullcar.track``, and the quasi-linear (equivalent-damping) FDA of
 the study (Eq. 2.40/2.43), harmonic and statistical.
 
 Conventions: a harmonic profile exp(j Omega s) reaches a wheel at x_i along the car
@@ -53,7 +53,7 @@ def profile_transfer(sysm: LinearSystem, omega, speed: float, outputs: str | Seq
     """Transfer from a track profile (vertical [m] or crosslevel [rad]) to outputs.
 
     Includes the wheelbase time delays. Returns (n_omega,) for one output name,
-    (n_omega, n_outputs) for a sequence. ``H``: a precomputed :func:`frequency_response`
+    (n_omega, n_outputs) for a sequence. ``H``: a precomputed ``frequency_response``
     on ``omega``.
     """
     single = isinstance(outputs, str)
@@ -86,7 +86,7 @@ def c_fda_law(fda: FDAParams, amplitude: float) -> Callable[[np.ndarray], np.nda
 
 @dataclass
 class HarmonicResult:
-    """Quasi-linear harmonic steady state (:func:`quasi_linear_harmonic`).
+    """Quasi-linear harmonic steady state (``quasi_linear_harmonic``).
 
     amplitude_rel : X = |z_pi - z_c| [m]; c_fda : [N s/m]; q : complex DOF
     amplitudes [m, rad] (z = Re(q exp(j w t)) for input u = Re(U exp(j w t)));
@@ -110,7 +110,7 @@ def quasi_linear_harmonic(sysm: LinearSystem, omega: float, input_amplitude,
 
     Parameters
     ----------
-    sysm : LinearSystem with ``fda`` set (e.g. :func:`rail_quarter_car_track`)
+    sysm : LinearSystem with ``fda`` set (e.g. ``rail_quarter_car_track``)
     omega : excitation angular frequency [rad/s]
     input_amplitude : float or (n_in,) complex
         Amplitude of the rail input u [m] (complex for phased multi-input).
@@ -203,7 +203,7 @@ def band_variances(sysm: LinearSystem, outputs: dict, psds: dict, speed: float,
                    half_gauge: float = 0.75, H: np.ndarray | None = None) -> dict:
     """Variances of outputs of several kinds under independent profile excitations.
 
-    :func:`rms_from_psd` for many outputs at once: one frequency response on its grid
+    ``rms_from_psd`` for many outputs at once: one frequency response on its grid
     (``n`` log-spaced wavenumbers of the band, trapezoidal rule), shared by every output
     and excitation.
 
@@ -212,7 +212,7 @@ def band_variances(sysm: LinearSystem, outputs: dict, psds: dict, speed: float,
     outputs : dict name -> kind ("displacement", "velocity", "acceleration")
     psds : dict excitation ("vertical", "crosslevel") -> one-sided spatial PSD callable
         (or None: that excitation is left out)
-    H : a precomputed :func:`frequency_response` on that grid (w = speed * Omega)
+    H : a precomputed ``frequency_response`` on that grid (w = speed * Omega)
 
     Returns
     -------
@@ -244,7 +244,7 @@ def fullcar_floor_rms(sysm: LinearSystem, psd_vertical, psd_crosslevel, speed: f
     """Frequency-domain rms of floor outputs for vertical + crosslevel irregularities.
 
     Returns {output: {"vertical": rms, "crosslevel": rms, "total": rms}} in m/s^2
-    (for kind="acceleration"). ``H`` as in :func:`band_variances`.
+    (for kind="acceleration"). ``H`` as in ``band_variances``.
     """
     var = band_variances(sysm, {nm: kind for nm in outputs},
                          {"vertical": psd_vertical, "crosslevel": psd_crosslevel}, speed,
@@ -276,15 +276,15 @@ def fullcar_quasi_linear(vehicle: VehicleParams | None, fda: FDAParams, psd_vert
     -------
     dict with ``sigma_rel`` [m], ``sigma_vrel`` [m/s], ``c_fda`` (float, or the
     law's value at 1 rad/s for "harmonic") [N s/m], ``amplitude`` X [m] (harmonic),
-    ``floor`` = :func:`fullcar_floor_rms` result [m/s^2], ``system``,
-    ``frequency_response`` (its :func:`frequency_response` on the grid of ``n``
-    wavenumbers, for :func:`band_variances`). ``rtol`` is the relative tolerance of the
-    fixed point; ``carbody`` as in :func:`full_car`.
+    ``floor`` = ``fullcar_floor_rms`` result [m/s^2], ``system``,
+    ``frequency_response`` (its ``frequency_response`` on the grid of ``n``
+    wavenumbers, for ``band_variances``). ``rtol`` is the relative tolerance of the
+    fixed point; ``carbody`` as in ``full_car``.
 
     ``solver``: "direct" solves the dynamic stiffness at every damping value the fixed
     point tries; "low-rank" (constant-in-w laws only) solves it once, at the first
     value, and updates it for the others exactly (Woodbury: the FDA damping matrix has
-    the rank of the number of FDAs, :class:`LowRankResponse`), several times faster;
+    the rank of the number of FDAs, ``LowRankResponse``), several times faster;
     the two agree to round-off (tests/test_linear_lowrank.py).
     """
     if solver not in ("direct", "low-rank"):

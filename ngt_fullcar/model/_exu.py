@@ -214,7 +214,7 @@ class InputFeeder:
     variables before the step is solved; the C++ user functions read them. Exudyn
     passes the END time of the step being solved; the row of that time is written.
 
-    The inputs come in blocks of :data:`BLOCK` steps from ``source(k0, k1)``, so a run
+    The inputs come in blocks of ``BLOCK`` steps from ``source(k0, k1)``, so a run
     holds one block, not the whole table, whatever its duration. The function is called
     about 1e5 times per run, so it is generated with the setters unrolled (one bound
     ``SetValue`` per variable, no loop): that halves its cost.

@@ -6,7 +6,7 @@ Item layout
   type and the same held coordinates as the rigid car body (x, y free of force, yaw
   constrained), so the rigid-body kinematics of every point stay exact;
 * a ``NodeGenericODE2`` with the modal coordinates of the retained free-free modes
-  (:func:`ngt_fullcar.carbody.carbody_fe`), starting at the static sag;
+  (``ngt_fullcar.carbody.carbody_fe``), starting at the static sag;
 * the mesh: per FE station two mass nodes at (x_i, +-r, 0) (they carry the lumped
   masses, so Exudyn computes the mass, centre of mass and inertia tensor of the
   reference frame from them), and massless *interface nodes* at the points where
@@ -126,7 +126,7 @@ def add_flexible_carbody(b: Builder, fe: CarbodyFE, position, points: dict,
     """Add the flexible car body with its reference frame at ``position``.
 
     ``points`` names the interface points (local (x, y, z), x at an FE station). The
-    modal coordinates start at the static sag (:meth:`CarbodyFE.static_modal_coordinates`),
+    modal coordinates start at the static sag (``CarbodyFE.static_modal_coordinates``),
     so with the secondary springs preloaded at the sagged points the car starts at rest.
     """
     mbs = b.mbs

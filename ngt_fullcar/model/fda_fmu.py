@@ -1,6 +1,6 @@
 """FMU bank: N co-simulation instances of the FDA FMU driven once per time step.
 
-Exudyn-free and lean: a simulation's pre-step function calls :meth:`FDAFmuBank.step`
+Exudyn-free and lean: a simulation's pre-step function calls ``FDAFmuBank.step``
 ~1e5 times per run, so every instance is instantiated once, the value-reference and
 value arrays are preallocated ctypes buffers (with numpy views on them), and the FMI
 functions are called directly through ctypes, without fmpy's per-call wrappers.
@@ -23,7 +23,7 @@ and integrates them (v_c = v_c(t) + a_c (tau - t), z_b = z_b(t) + v_b (tau - t))
 unless ``input_rates = [da_c/dt, dv_b/dt]`` are given: then those two are
 extrapolated linearly (fmi2SetRealInputDerivatives, valid for this step only). The
 outputs returned are at t + dt, with the inputs extrapolated to t + dt the same way.
-:meth:`evaluate` re-evaluates the outputs for corrected inputs without stepping
+``evaluate`` re-evaluates the outputs for corrected inputs without stepping
 (the car force depends directly on a_c).
 
 Any FMU with the same variable names (and the FDA parameters alpha, R, stroke, beta,
@@ -67,7 +67,7 @@ VARIANT_OUTPUTS = ("alpha_out", "actuator_power_out")
 
 
 def variant_values(fda: FDAParams) -> tuple[list[float], int]:
-    """The FMU's values of :data:`VARIANT_PARAMETERS` and ``controller`` for ``fda``.
+    """The FMU's values of ``VARIANT_PARAMETERS`` and ``controller`` for ``fda``.
 
     orifice_d is 0 (no orifice) unless the variant is "orifice"; the controller is
     0 unless the variant is "active" (the active variant with the passive controller
@@ -118,7 +118,7 @@ class BankPoint(ctypes.Structure):
 
     @classmethod
     def of(cls, p) -> "BankPoint":
-        """The bank point of an :class:`~ngt_fullcar.model.fda_fmu_coupling.AttachmentPoint`
+        """The bank point of an ``ngt_fullcar.model.fda_fmu_coupling.AttachmentPoint``
         (with its ``index`` and ``modal_index`` resolved)."""
         row = list(p.row or [])
         if len(row) > BANK_MAX_MODES:
@@ -166,7 +166,7 @@ def check_fmu(fmu_path: str | Path, internal_step: bool = False):
     unsafe member name (absolute, backslash, ``..``), a zip without a readable
     ``modelDescription.xml`` (or one with a DTD), an FMU without co-simulation, without
     the FDA variable names or without a binary for this platform is a one-line
-    :class:`FMUError` (:mod:`ngt_fullcar.fmu_archive`).
+    ``FMUError`` (``ngt_fullcar.fmu_archive``).
     """
     arc = FmuArchive(fmu_path)
     md = model_description(arc)
@@ -193,7 +193,7 @@ class FDAFmuBank:
     Parameters
     ----------
     fmu_path : path or None
-        The .fmu; None builds / reuses ours (:func:`ngt_fullcar.fmu_build.fmu_path`).
+        The .fmu; None builds / reuses ours (``ngt_fullcar.fmu_build.fmu_path``).
     fdas : list of FDAParams
         One per instance (the full car has 4).
     internal_step : float, optional
@@ -448,7 +448,7 @@ class FDAFmuBank:
         """Snapshot of all instances (fmi2GetFMUstate) and the time, for retrying a step.
 
         Pass a previous snapshot as ``state`` to overwrite it without allocating.
-        Snapshots are freed by :meth:`free_state` or :meth:`close`.
+        Snapshots are freed by ``free_state`` or ``close``.
         """
         self._require_init()
         if state is None:
@@ -462,7 +462,7 @@ class FDAFmuBank:
         return state
 
     def set_state(self, state: "BankState") -> None:
-        """Restore a snapshot of :meth:`get_state` (the time too)."""
+        """Restore a snapshot of ``get_state`` (the time too)."""
         self._require_init()
         for i, c in enumerate(self._comps):
             st = self._set_state_f(c, state.ptrs[i])
@@ -502,7 +502,7 @@ class FDAFmuBank:
     # ------------------------------------------------------------------ one call per step
     def bind_points(self, car: Sequence["BankPoint"], bogie: Sequence["BankPoint"],
                     use_c: bool = True) -> bool:
-        """Attach the car-side and bogie-side points of each instance for :meth:`step_state`.
+        """Attach the car-side and bogie-side points of each instance for ``step_state``.
 
         Returns True if the compiled helper (``model/fmu_bank.c``) is used, False for the
         Python loop (no C compiler, or ``use_c=False``).
@@ -533,7 +533,7 @@ class FDAFmuBank:
         return self._clib is not None
 
     def bind_state(self, n_ode2: int, h: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Buffers (q, q', q'') of length ``n_ode2`` that :meth:`step_bound` reads.
+        """Buffers (q, q', q'') of length ``n_ode2`` that ``step_bound`` reads.
 
         The caller copies the state into them before each step; the step is then one
         C call with one argument.
@@ -558,7 +558,7 @@ class FDAFmuBank:
         return tuple(np.ctypeslib.as_array(b) for b in self._sq)
 
     def step_bound(self, t: float) -> None:
-        """One step [t, t + h] from the state in the :meth:`bind_state` buffers.
+        """One step [t, t + h] from the state in the ``bind_state`` buffers.
 
         The outputs at t + h are in ``self._buf_out`` (and the view ``self._y``).
         """
@@ -696,7 +696,7 @@ def _point_motion(p: "BankPoint", q, qd, qdd) -> tuple[float, float, float]:
 # ---------------------------------------------------------------------------
 
 def harmonic_with_rates(amp_c: float, amp_b: float, freq: float, phase_b: float = 0.0):
-    """t -> (z_c, v_c, a_c, z_b, v_b, da_c/dt, dv_b/dt) of :func:`ngt_fullcar.fda.harmonic_motion`."""
+    """t -> (z_c, v_c, a_c, z_b, v_b, da_c/dt, dv_b/dt) of ``ngt_fullcar.fda.harmonic_motion``."""
     w = 2 * math.pi * freq
 
     def motion(t):
@@ -715,8 +715,8 @@ def reference_check(fmu_path, fdas: Sequence[FDAParams], duration: float = 1.0, 
                     internal_step: float | None = None, harmonic: dict | None = None) -> np.ndarray:
     """Max relative error of the FMU (co-simulation, one bank) against the reference.
 
-    Runs :data:`STANDARD_HARMONIC` (or ``harmonic``) for each FDA, with exact input
-    rates, and compares with :func:`ngt_fullcar.fda.reference_response` (plunger
+    Runs ``STANDARD_HARMONIC`` (or ``harmonic``) for each FDA, with exact input
+    rates, and compares with ``ngt_fullcar.fda.reference_response`` (plunger
     starting at z_b, v_b). Returns an array (len(fdas), 5): for each output
     ``[F_car, F_bogie, z_pi, s_rel, dp]``, max |FMU - reference| / max |reference|.
     """

@@ -75,7 +75,7 @@ def point_motion(coords: np.ndarray, px: float, py: float, pz=None) -> np.ndarra
     """Vertical displacement of a body point at local (px, py, pz) over time.
 
     ``coords`` (n, 6): the displacement coordinates (x, y, z, roll, pitch, yaw) of a
-    Tait-Bryan node with yaw held at zero; exact, as :func:`point_kinematics`. ``pz``
+    Tait-Bryan node with yaw held at zero; exact, as ``point_kinematics``. ``pz``
     (n,), optional: the point's local height over time (the elastic deflection of a
     flexible car body, which moves with the reference frame).
     """
@@ -134,7 +134,7 @@ def add_fmu_coordinate_loads(builder, rows) -> list[tuple[str, str]]:
     One ``LoadCoordinate`` per coordinate reached (nine for the rigid car: z, roll and
     pitch of three bodies) sums, in its symbolic function, coefficient times force over
     the FDAs that reach it; the coupling writes the eight forces as for point loads
-    (:func:`add_fmu_loads`). Measured: a third of the cost of the eight vector point
+    (``add_fmu_loads``). Measured: a third of the cost of the eight vector point
     loads, whose symbolic functions build a 3-vector on every call.
 
     Returns the variable names (car, bogie) per FDA.
@@ -242,7 +242,7 @@ class FmuCoupling:
     points : list of (AttachmentPoint, AttachmentPoint)
         Car-side and bogie-side point of each FDA.
     var_names : list of (str, str)
-        The load variables of :func:`add_fmu_loads`, in the same order.
+        The load variables of ``add_fmu_loads``, in the same order.
     fda : FDAParams or list of FDAParams
         The FDA of every point (one for all, or one per point).
     fmu_path : path or None (ours)
@@ -324,10 +324,10 @@ class FmuCoupling:
     def step_function(self):
         """The function ``f(t_next)`` that steps the FMUs: give it to the pre-step.
 
-        Call after :meth:`initialize`. For a passive FDA with the compiled helper it is a
+        Call after ``initialize``. For a passive FDA with the compiled helper it is a
         function generated for this coupling: the state getters, the bank's C step and
         the load setters bound once, the setters unrolled; it does what
-        :meth:`_pre_step_c` does, bit for bit, in about 4 us less per step (measured;
+        ``_pre_step_c`` does, bit for bit, in about 4 us less per step (measured;
         a quarter of the coupling's cost on top of the baseline car).
         """
         return self._step
@@ -383,7 +383,7 @@ class FmuCoupling:
         """Step the FMUs from t_next - h to t_next with the state of t_next - h.
 
         The Exudyn pre-step function holds this bound method from before
-        :meth:`initialize`, which chooses the compiled or the Python step.
+        ``initialize``, which chooses the compiled or the Python step.
         """
         self._step(t_next)
 

@@ -19,8 +19,8 @@ fluid and plunger neglected, as in the study).
 
 Variants (docs/model/fda_variants.md): the orifice FDA only changes C_q and M_f. The
 controlled cross-section (variant "active" with a controller) runs its controller in
-the pre-step (:class:`NativeController`, the law of
-:func:`ngt_fullcar.fda.controller_step`, sampled once per step): it writes
+the pre-step (``NativeController``, the law of
+``ngt_fullcar.fda.controller_step``, sampled once per step): it writes
 M_f(alpha) into the ``ObjectGenericODE2`` (the solver then recomputes mass matrices
 every step) and C_q(alpha) and alpha' rho A l into symbolic variables that the damper
 reads: f = C_q(alpha) v|v| + alpha' rho A l v, the relative part of -(dM_f/dt) z'.
@@ -224,7 +224,7 @@ def add_native_fda(b: Builder, car_body: int, car_local, car_global, bogie_body:
 class NativeController:
     """The controlled cross-section of native FDAs: controller and actuator in the pre-step.
 
-    Once per step, from the state at its start: :func:`ngt_fullcar.fda.controller_step`
+    Once per step, from the state at its start: ``ngt_fullcar.fda.controller_step``
     gives alpha' over the step and alpha at its end; M_f(alpha(t + h)) goes into each
     FDA's ``ObjectGenericODE2`` and C_q(alpha(t + h)), alpha' rho A l into the damper's
     variables. Records alpha and the actuator power per step.
@@ -232,7 +232,7 @@ class NativeController:
     Parameters
     ----------
     mbs : MainSystem
-    fdas : list of NativeFDA (made by :func:`add_native_fda` with a controlled ``fda``)
+    fdas : list of NativeFDA (made by ``add_native_fda`` with a controlled ``fda``)
     fda : FDAParams
     step : float
         The Exudyn step = control period [s].

@@ -1,8 +1,8 @@
 """The NGT full car in Exudyn: the Exudyn interpreter of a vehicle description.
 
-:func:`build_vehicle` reads a :class:`~ngt_fullcar.vehicle.Vehicle` (the topology of
-:mod:`ngt_fullcar.vehicle.ngt`) and builds it; each element kind has its builder in
-:mod:`ngt_fullcar.model.elements`. :func:`build_full_car` does it for a parameter set.
+``build_vehicle`` reads a ``ngt_fullcar.vehicle.Vehicle`` (the topology of
+``ngt_fullcar.vehicle.ngt``) and builds it; each element kind has its builder in
+``ngt_fullcar.model.elements``. ``build_full_car`` does it for a parameter set.
 
 Item layout (the benchmark of ``docs/performance.md`` chose it)
 ---------------------------------------------------------------
@@ -11,7 +11,7 @@ Item layout (the benchmark of ``docs/performance.md`` chose it)
   couple into yaw); x and y carry no force in this vertical model and stay at zero by
   themselves.
 * **flexible car body** (a body with elastic modes in the description): instead of the
-  rigid car body one ``ObjectFFRFreducedOrder`` (:mod:`ngt_fullcar.model.carbody_ffrf`):
+  rigid car body one ``ObjectFFRFreducedOrder`` (``ngt_fullcar.model.carbody_ffrf``):
   the same Tait-Bryan reference node with the same held coordinates, plus the modal
   coordinates of the free-free beam modes; every point on it (the secondary springs,
   the FDAs, the floor sensors) sits on an interface node of its mesh, so it moves with
@@ -19,21 +19,21 @@ Item layout (the benchmark of ``docs/performance.md`` chose it)
 * **four wheelsets**: rigid bodies free in bounce and roll, *without* constraints: no
   force acts on their pitch, yaw, x or y, so they stay at zero (recorded as held for the
   eigen analysis).
-* **linear network** (:class:`~ngt_fullcar.model.network.LinearNetwork`): the primary
+* **linear network** (``ngt_fullcar.model.network.LinearNetwork``): the primary
   and secondary suspension, the passive FDAs' fluid inertia and track model B are *one*
   ``ObjectGenericODE2`` with constant sparse M, K, D over the body nodes, the plungers
-  and the track coordinates (:mod:`~ngt_fullcar.model.elements.spring`,
-  :mod:`~ngt_fullcar.model.elements.track`).
+  and the track coordinates (``ngt_fullcar.model.elements.spring``,
+  ``ngt_fullcar.model.elements.track``).
 * **wheel-rail contact**: a vertical Cartesian spring-damper per wheel with the rail
-  height as input (:mod:`~ngt_fullcar.model.elements.contact`).
-* **FDA**: native or as FMU (:mod:`~ngt_fullcar.model.elements.fda`), which also brings
-  the step work of a run (:meth:`FullCarModel.tasks`).
+  height as input (``ngt_fullcar.model.elements.contact``).
+* **FDA**: native or as FMU (``ngt_fullcar.model.elements.fda``), which also brings
+  the step work of a run (``FullCarModel.tasks``).
 
 The model starts in static equilibrium: every spring carries its static load in the
 reference configuration (the car is symmetric), the irregularities fade in over the
 first seconds, and the design geometry starts on a straight at zero height.
 
-The model reads its own sensors: :meth:`FullCarModel.series` returns the named series
+The model reads its own sensors: ``FullCarModel.series`` returns the named series
 of a run. Strokes and point motions that are not sensors come from the body
 coordinates with the exact kinematics of the Tait-Bryan nodes; so do the floor
 accelerations along the car (``acc_z_along``: for the rigid car body affine in x between
@@ -111,7 +111,7 @@ class FullCarModel(BuiltModel):
         return self.vehicle.positions
 
     def tasks(self, fmu, step: float, n_steps: int, symbolic: bool = True) -> list:
-        """The step work of one run (:class:`~ngt_fullcar.model.elements.StepTask`).
+        """The step work of one run (``ngt_fullcar.model.elements.StepTask``).
 
         Parameters
         ----------
@@ -150,7 +150,7 @@ class FullCarModel(BuiltModel):
         ``carbody_bounce/roll/pitch`` [m, rad]; ``bogie_z`` (2) [m]; ``sec_stroke`` (4,
         from the static state) [m]; ``wheel_force`` (8, compression positive) [N]; with
         native FDAs ``fda_s_rel`` = z_pi - z_c [m] and ``fda_plunger_force`` [N] (the FMU's
-        come from its task, :meth:`tasks`).
+        come from its task, ``tasks``).
         """
         b = self.builder
         floors = self.vehicle.floor_sensors
@@ -223,7 +223,7 @@ class FullCarModel(BuiltModel):
         return s
 
     def _series_3d(self, s: dict, exc, inputs, cb) -> None:
-        """The lateral series of the car in 3-D (see :meth:`series`).
+        """The lateral series of the car in 3-D (see ``series``).
 
         ``acc_y_p`` (absolute lateral acceleration of the floor point), ``acc_y_body_p`` and
         ``acc_z_body_p`` (what floor accelerometers read in the car-body frame: the specific
@@ -310,8 +310,8 @@ class FullCarModel(BuiltModel):
 
     def _profile_contact_series(self, u, col, kc, s):
         """Q and Y per wheel, and per wheelset its lateral shift in the rail plane and yaw,
-        from the real-profile law (:class:`~ngt_fullcar.model.elements.profile_contact.
-        ContactBank`) on the stored coordinates; also ``contact_angle_rad`` (n, 8),
+        from the real-profile law (``ngt_fullcar.model.elements.profile_contact.
+        ContactBank``) on the stored coordinates; also ``contact_angle_rad`` (n, 8),
         ``lifted`` (n, 8) and the creepages ``xi_x``, ``xi_y`` (n, 8)."""
         b, bank = self.builder, self.contact_bank
         Q, Y, wyaw, ang, lift, xx, xy, tg, aoa = [], [], {}, [], [], [], [], [], []
@@ -397,14 +397,14 @@ class FullCarModel(BuiltModel):
     def eigenfrequencies(self):
         """Undamped eigenfrequencies [Hz] and mode shapes of the linearized model at rest.
 
-        Returns (freq_hz, shapes, free) of :func:`ngt_fullcar.model._exu.eigen_modes`.
+        Returns (freq_hz, shapes, free) of ``ngt_fullcar.model._exu.eigen_modes``.
         """
         if not self.mbs.systemIsConsistent:
             self.mbs.Assemble()
         return eigen_modes(self.builder)
 
     def dof_index(self, name: str) -> int:
-        """ODE2 index of a degree of freedom named as in :func:`ngt_fullcar.linear.assemble`.
+        """ODE2 index of a degree of freedom named as in ``ngt_fullcar.linear.assemble``.
 
         ``<body>_<coordinate>``: ``carbody_z/roll/pitch``, ``bogie{1,2}_z/roll/pitch``,
         ``ws{1..4}_z/roll``; with the flexible car body ``carbody_bending1``,
@@ -441,12 +441,12 @@ def build_vehicle(veh: Vehicle, params: ModelParams, fda_mode: str = "none",
     Parameters
     ----------
     veh : Vehicle
-        The description (:func:`ngt_fullcar.vehicle.describe`).
+        The description (``ngt_fullcar.vehicle.describe``).
     params : ModelParams
         The parameters it was described from (the run reads them).
     fda_mode : {"none", "native", "fmu"}
         How its FDA elements enter: not at all, as native elements, or as generalized
-        loads that an FMU coupling drives (:meth:`FullCarModel.tasks`).
+        loads that an FMU coupling drives (``FullCarModel.tasks``).
     symbolic : bool
         Symbolic (C++) user functions, or Python callbacks (debugging, comparison).
 
@@ -537,7 +537,7 @@ def _rotation(ph, th, ps) -> np.ndarray:
 
 def build_full_car(params: ModelParams, fda_mode: str = "none",
                    symbolic: bool = True) -> FullCarModel:
-    """Build the NGT full car of ``params`` (:func:`ngt_fullcar.vehicle.describe`).
+    """Build the NGT full car of ``params`` (``ngt_fullcar.vehicle.describe``).
 
     Parameters
     ----------
@@ -547,7 +547,7 @@ def build_full_car(params: ModelParams, fda_mode: str = "none",
     fda_mode : {"none", "native", "fmu"}
         "native" adds four native FDA elements; "fmu" adds their forces as generalized
         loads (the run couples the FMU forces, see
-        :mod:`ngt_fullcar.model.fda_fmu_coupling`).
+        ``ngt_fullcar.model.fda_fmu_coupling``).
     symbolic : bool
         Symbolic (C++) user functions, or Python callbacks (debugging, comparison).
     """

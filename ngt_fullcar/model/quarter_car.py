@@ -19,15 +19,15 @@ The rail irregularity ``u`` [m] (positive up) is a displacement between wheel
 and rail:
 
 * ``contact="rigid"`` (default; the study's Dymola model, Fig. 4.7b, and the
-  default of :func:`ngt_fullcar.linear.rail_quarter_car_track`): a coordinate
+  default of ``ngt_fullcar.linear.rail_quarter_car_track``): a coordinate
   constraint z_w = z_rail + u. The wheel-rail force is its constraint force.
 * ``contact="spring"``: a linear contact spring 2 k_contact per wheelset (k_contact
-  per wheel from :class:`ngt_fullcar.parameters.ContactParams`, 1.51e9 N/m), force
+  per wheel from ``ngt_fullcar.parameters.ContactParams``, 1.51e9 N/m), force
   on the wheel 2 k_contact (z_rail + u - z_w) (+ damping), as in the full car and in
   ``rail_quarter_car_track(..., k_contact=...)``.
 
 The road profile enters the tyre spring the same way (force k_w (u - z_w) on the
-wheel, ground fixed), as in :func:`ngt_fullcar.linear.road_quarter_car`. The
+wheel, ground fixed), as in ``ngt_fullcar.linear.road_quarter_car``. The
 study's road "spring-damper" under the tyre (Fig. 3.4, 2.5e6 N/m, 5e3 N s/m) is
 not modelled: it would need a massless node; in series with the 200 kN/m tyre it
 changes the tyre rate by 7 %.
@@ -39,7 +39,7 @@ model without excitation stays at rest. Gravity on the FDA fluid and plunger is
 neglected, as in the study (the plunger spring is relaxed at rest).
 
 A run feeds the sampled input into an Exudyn symbolic variable once per step from
-a pre-step function (:func:`simulate`); the symbolic contact law (constraint
+a pre-step function (``simulate``); the symbolic contact law (constraint
 offset or spring force) reads it in C++. ``symbolic=False`` uses Python callbacks
 (slower; for debugging and comparison).
 """
@@ -144,7 +144,7 @@ class QuarterCarModel(BuiltModel):
 
 
 def linear_reference(model: QuarterCarModel, c_fda: float = 0.0) -> linear.LinearSystem:
-    """The independent linear model of the same quarter car (:mod:`ngt_fullcar.linear`)."""
+    """The independent linear model of the same quarter car (``ngt_fullcar.linear``)."""
     if model.car == "road":
         return linear.road_quarter_car(model.data, model.fda, c_fda=c_fda)
     if model.contact == "rigid":
@@ -188,7 +188,7 @@ def build_quarter_car(car: str = "ngt", fda: str | FDAParams | None = None, *,
     ----------
     car : {"road", "mb1", "ngt"}
         Table 3.1, Table 4.3 or Table 4.10.
-    fda : None, "none", "default", a preset name (:data:`ngt_fullcar.fda.PRESETS`) or FDAParams
+    fda : None, "none", "default", a preset name (``ngt_fullcar.fda.PRESETS``) or FDAParams
         The FDA parallel to the (secondary) suspension; "default" is the study's
         FDA of that car (road-car, mb1-alpha50, ngt-quarter).
     contact : {"rigid", "spring"}
@@ -204,7 +204,7 @@ def build_quarter_car(car: str = "ngt", fda: str | FDAParams | None = None, *,
     gravity : bool
         Gravity on the bodies, with the static preloads (False: no loads, no preloads).
     fda_mode : {"native", "fmu"}
-        The FDA as native element, or as our FMU coupled by :func:`simulate`.
+        The FDA as native element, or as our FMU coupled by ``simulate``.
     """
     check_choice("car", car, CARS)
     check_choice("contact", contact, CONTACTS)
@@ -319,7 +319,7 @@ def simulate(model: QuarterCarModel, u: np.ndarray, step: float, du: np.ndarray 
 
     Parameters
     ----------
-    model : from :func:`build_quarter_car` (not yet assembled)
+    model : from ``build_quarter_car`` (not yet assembled)
     u, du : (n+1,) arrays
         Input [m] and its rate [m/s] on the time grid (du only for contact damping).
     step : time step [s]

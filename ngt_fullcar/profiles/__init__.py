@@ -1,11 +1,11 @@
 """Wheel and rail profiles and their contact geometry.
 
-* :mod:`.wheel`: the S1002 wheel (EN 13715) and wheel profiles read from CSV;
-* :mod:`.rail`: the 60E1 rail (EN 13674-1) and rail profiles read from CSV;
-* :mod:`.geometry`: the contact of a wheelset on its two rails as functions of its
+* ``.wheel``: the S1002 wheel (EN 13715) and wheel profiles read from CSV;
+* ``.rail``: the 60E1 rail (EN 13674-1) and rail profiles read from CSV;
+* ``.geometry``: the contact of a wheelset on its two rails as functions of its
   lateral displacement (rolling radii, contact angles and positions, the wheelset's
   roll, the jump to flange contact);
-* :mod:`.conicity`: the equivalent conicity against the amplitude (EN 15302).
+* ``.conicity``: the equivalent conicity against the amplitude (EN 15302).
 
 Lengths are in millimetres inside the profile tables (as the standards draw them) and in
 metres at the interfaces that leave this package.

@@ -3,10 +3,10 @@
 Two of EN 15302's methods, from the rolling-radius difference Delta r(y) of a contact
 table:
 
-* **harmonic linearization** (:func:`equivalent_conicity`): the conicity of the cone
+* **harmonic linearization** (``equivalent_conicity``): the conicity of the cone
   whose Delta r has the same first harmonic along a sinusoidal path of amplitude y0,
   tan gamma_e = 1 / (pi y0) * integral over 0..2 pi of Delta r(y0 sin t) / 2 sin t dt;
-* **the kinematic wavelength** (:func:`kinematic_wavelength_conicity`): Klingel's motion
+* **the kinematic wavelength** (``kinematic_wavelength_conicity``): Klingel's motion
   y'' = -Delta r(y) / (2 r0 e0) along the track, its wavelength L for the amplitude y0
   from the energy integral, and the cone of the same wavelength,
   tan gamma_e = e0 r0 (2 pi / L)^2.

@@ -75,7 +75,7 @@ def dynamic_tables(g: ContactGeometry, table: ContactTable, E: float, nu: float,
     g : ContactGeometry
         The profiles and track data the table was computed for.
     table : ContactTable
-        :func:`~ngt_fullcar.profiles.geometry.contact_table` on a uniform grid.
+        ``ngt_fullcar.profiles.geometry.contact_table`` on a uniform grid.
     E, nu : float
         Young's modulus [Pa] and Poisson's ratio of wheel and rail.
     ref_load : float
@@ -126,7 +126,7 @@ def dynamic_tables(g: ContactGeometry, table: ContactTable, E: float, nu: float,
 def cone_tables(lam: float, r0: float, b0: float, rail_crown_radius: float, E: float, nu: float,
                 load: float, y_max: float = 0.012, step: float = 5e-5) -> DynamicTables:
     """The tables of conical wheels (conicity ``lam``) on knife-edge rails, the textbook
-    geometry of :class:`~ngt_fullcar.vehicle.elements.WheelsetContact`: rolling radii
+    geometry of ``ngt_fullcar.vehicle.elements.WheelsetContact``: rolling radii
     r0 +- lam y, contact angles lam, contact points at +-b0, no rise, roll lam y / b0, the
     ellipse of the wheel radius and the rail crown."""
     y = np.arange(-y_max, y_max + step / 2, step)
@@ -160,8 +160,8 @@ def cache_dir() -> Path:
 
 def profile_tables(g: ContactGeometry, E: float, nu: float, ref_load: float,
                    y_max: float = 0.012, step: float = 5e-5) -> DynamicTables:
-    """:func:`dynamic_tables` of ``g`` (its contact table first: a few seconds), kept per
-    process and on disk (:func:`cache_dir`, keyed by a digest of every input; a file that
+    """``dynamic_tables`` of ``g`` (its contact table first: a few seconds), kept per
+    process and on disk (``cache_dir``, keyed by a digest of every input; a file that
     does not read back is computed again)."""
     key = (CACHE_VERSION, g.wheel.name, g.wheel.s.tobytes(), g.wheel.f.tobytes(), g.wheel.back,
            g.rail.name, g.rail.u.tobytes(), g.rail.z.tobytes(), g.wheel_radius, g.inclination,

@@ -131,7 +131,7 @@ class ContactTable:
 
     def flange_shift(self) -> float | None:
         """The smallest |y| [m] at which a wheel touches with its flange (contact angle above
-        :data:`FLANGE_ANGLE` or two-point contact), or None within the table."""
+        ``FLANGE_ANGLE`` or two-point contact), or None within the table."""
         flange = (self.angle.max(1) > FLANGE_ANGLE) | self.two_point.any(1)
         pos = (self.y > 0) & flange
         return float(self.y[pos].min()) if pos.any() else None

@@ -23,7 +23,7 @@ tables are read at the lateral shift y' in it, and the forces are turned back.
   xi_y = (y'' / v - psi + kappa_c x) / cos(gamma), spin
   phi = (psi' / v + kappa_c) cos(gamma) - s sin(gamma) / r;
 * creep forces: Kalker's linear (f11 = G a b C11, f22 = G a b C22, f23 = G (ab)^1.5 C23)
-  or Polach's saturating law (:mod:`ngt_fullcar.creep`), the ellipse a = a^ N^(1/3),
+  or Polach's saturating law (``ngt_fullcar.creep``), the ellipse a = a^ N^(1/3),
   b = b^ N^(1/3) and C11, C22, C23 from the tables (the spin moment is left out);
 * the forces at the contact point (-s b sin psi, s b cos psi, -r) relative to the centre
   (the yaw carries the points along x: the lateral normal forces' yaw moment, Wickens'

@@ -1,6 +1,6 @@
 """The FDA-variants study: markdown, JSON, a figure and an HTML page from its result.
 
-The tables are built once (:func:`tables`) and written both as markdown
+The tables are built once (``tables``) and written both as markdown
 (``fda_variants.md``) and through the report layer (``fda_variants/index.html``).
 """
 

@@ -128,3 +128,31 @@ def write_safety(result, out: str | Path) -> list[Path]:
     L += ["", "Software: " + ", ".join(f"{k} {v}" for k, v in m["software"].items()
                                       if k != "platform")]
     return [result.save(out / "safety.json"), md_.write(out / "safety.md", L)]
+
+
+def write_combined(result, out: str | Path) -> list[Path]:
+    """``combined.json`` and ``combined.md`` (the Table 5.1 FDAs in the car in 3-D)."""
+    out = Path(out)
+    res = result.to_dict()
+    m = result.meta
+
+    def ch(d):
+        return "-" if d is None else (f"{d['mean_pct']:+.1f}" if d["ci95_pct"] is None
+                                      else f"{d['mean_pct']:+.1f} +- {d['ci95_pct']:.1f}")
+    rows = [[r["case"], f"{r['speed_kmh']:g}", _pm(r["z"]), ch(r.get("change_z")),
+             _pm(r["y"]), ch(r.get("change_y")), _pm(r["n_mv"], ".2f"), ch(r.get("change_n_mv")),
+             _pm(r["wz"], ".2f"), _pm(r["wz_lateral"], ".2f"), _pm(r["sum_y"], ".1f"),
+             f"{r['hunting_runs']}/{r['n_seeds']}"] for r in res["rows"]]
+    L = ["# The Table 5.1 FDAs in the car in 3-D: vertical and lateral together", "",
+         md_.written_by(m["command"]), "",
+         "The five FDA designs of Table 5.1 at the secondary points of the car in 3-D on "
+         "S1002 / 60E1 with Polach's creep, Test Track 3, "
+         f"{m['seeds']} seeds of {m['duration_s']:g} s (common random numbers), centre floor, "
+         "dynamic rms in the car-body frame. Changes are against the conventional car, per "
+         "seed, mean +- 95 % interval (negative: lower).", ""]
+    L += md_.table(["case", "speed [km/h]", "rms z dyn [m/s^2]", "change z [%]",
+                    "rms y dyn [m/s^2]", "change y [%]", "N_MV", "change N_MV [%]", "Wz",
+                    "Wz lateral", "max ΣY [kN]", "hunting"], rows)
+    L += ["", "Software: " + ", ".join(f"{k} {v}" for k, v in m["software"].items()
+                                      if k != "platform")]
+    return [result.save(out / "combined.json"), md_.write(out / "combined.md", L)]

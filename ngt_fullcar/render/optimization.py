@@ -129,7 +129,7 @@ TABLE_NOTE = ("Time domain mean +- 95 % CI (quasi-linear in brackets); `!` marks
 
 def html_page(result, out: Path, pareto_png: Path, verified: tuple[list, list]) -> Path:
     """``out/index.html`` (``out`` = the optimization folder) through the report layer;
-    ``verified`` is :func:`verified_table`'s header and rows, shared with the markdown."""
+    ``verified`` is ``verified_table``'s header and rows, shared with the markdown."""
     meta = result.meta
     secs = [section("answer", "Answer", [text(_answer(result))]),
             section("method", "Method", [text(_intro(result)), text(_bounds(result))]),

@@ -1,6 +1,6 @@
 """Figures (matplotlib, Agg backend): labelled axes in SI units, ranges that follow the data.
 
-Every figure is saved by :func:`save`, atomically, as a PNG whose ``Description``
+Every figure is saved by ``save``, atomically, as a PNG whose ``Description``
 metadata names the command that wrote it.
 """
 
@@ -71,8 +71,26 @@ def evaluation_mask(series: dict, summary: dict) -> np.ndarray:
 
 
 def label(summary: dict) -> str:
-    """``case2 (native)``, ``baseline``."""
-    return summary["case"] if summary["fda"] == "none" else f"{summary['case']} ({summary['fda']})"
+    """``case2 (native)``, ``baseline``; with what sets the run apart from the study's car:
+    ``case5 (native, orifice 14.2 mm)``, ``case2 (fmu, active adaptive, flexible car body
+    10 Hz)``, ``baseline (native, yaw FDA)``."""
+    extra = []
+    if summary["fda"] != "none":
+        extra.append(summary["fda"])
+    fp = summary.get("fda_params") or {}
+    variant = summary.get("fda_variant") or fp.get("variant")
+    if variant == "orifice" and fp.get("orifice_d"):
+        extra.append(f"orifice {1e3 * fp['orifice_d']:.3g} mm")
+    elif variant == "active":
+        extra.append(f"active {summary.get('fda_controller') or fp.get('controller')}")
+    cb = summary.get("carbody") or {}
+    if cb.get("model") == "flexible":
+        hz = cb.get("bending_hz") or (cb.get("free_modes_hz") or [None])[0]
+        extra.append("flexible car body" + (f" {hz:.3g} Hz" if hz else ""))
+    for grp in ("yaw", "lateral"):
+        if summary.get(f"{grp}_fda"):
+            extra.append(f"{grp} FDA")
+    return summary["case"] + (f" ({', '.join(extra)})" if extra else "")
 
 
 # --------------------------------------------------------------------------
@@ -126,7 +144,7 @@ def psd_panel(ax, curves: list, title: str, direction: str = "vertical") -> None
     """Log-log PSDs ``curves`` = [(f, psd, label, color)] with Sperling's weighting of
     ``direction`` ("vertical": B_v, "lateral": B_h) on a right axis.
 
-    The y range follows the data (:func:`psd_limits`), the x range is :data:`PSD_F_RANGE`.
+    The y range follows the data (``psd_limits``), the x range is ``PSD_F_RANGE``.
     """
     for f, p, lab, color in curves:
         ax.loglog(f[1:], p[1:], lw=0.9, color=color, label=lab)
@@ -172,9 +190,14 @@ def fda_motion(run, path, command: str) -> Path:
         a1.plot(t, 1e3 * s["fda_s_rel"][:, k], lw=0.5, label=FDA_LABELS[k])
         a2.plot(t, 1e-3 * s["fda_plunger_force"][:, k], lw=0.5)
     fda = run.summary.get("fda_params") or {}
-    if fda.get("stroke"):
+    half = 1e3 * fda["stroke"] / 2 if fda.get("stroke") else None
+    peak = float(np.max(np.abs(1e3 * s["fda_s_rel"]))) if s["fda_s_rel"].size else 0.0
+    limit_note = "dotted: half the stroke length"
+    if half is not None and peak >= 0.3 * half:
         for sgn in (1, -1):
-            a1.axhline(sgn * 1e3 * fda["stroke"] / 2, color="k", ls=":", lw=0.8)
+            a1.axhline(sgn * half, color="k", ls=":", lw=0.8)
+    elif half is not None:      # far off the signal's scale: say it, do not flatten it
+        limit_note = f"half the stroke length +-{half:.0f} mm, off the scale"
     a1.set_ylabel("relative stroke\nz$_\\pi$ - z$_c$ [mm]")
     a2.set_ylabel("plunger spring\nforce [kN]")
     a2.set_xlabel("time t [s]")
@@ -182,7 +205,7 @@ def fda_motion(run, path, command: str) -> Path:
     a1.legend(fontsize=7, ncol=4, loc="upper right")
     for a in (a1, a2):
         a.grid(alpha=0.3)
-    fig.suptitle(f"FDA relative stroke (dotted: half the stroke length) and plunger force, "
+    fig.suptitle(f"FDA relative stroke ({limit_note}) and plunger force, "
                  f"{label(run.summary)}")
     return save(fig, path, command)
 
@@ -227,6 +250,8 @@ def run_figures(run, out_dir, command: str) -> list[Path]:
                            ("absolute", "quasi-static (design geometry)"), "floor_acceleration")
     if "Y_N" in run.series:
         files += lateral_run_figures(run, out_dir, command)
+    if "fda_s_rel" in run.series and "fda_plunger_force" in run.series:
+        files.append(fda_motion(run, Path(out_dir) / "fda_motion.png", command))
     return files
 
 

@@ -1,7 +1,7 @@
 """Building blocks of the comfort reports shared by every study that writes one.
 
 A study's renderer collects runs (with their time series) and calls these to build
-the sections of :func:`ngt_fullcar.render.html.write_page`: one section per run with
+the sections of ``ngt_fullcar.render.html.write_page``: one section per run with
 the same order of figures, a comparison across runs, the model description, the
 parameters grouped by section with units, the software.
 """

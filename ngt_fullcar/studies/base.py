@@ -1,7 +1,7 @@
 """The result of a study: a dataclass that saves to and loads from JSON.
 
 A study is a pure function ``compute(config, runner) -> Result``. The result holds
-numbers only (no prose, no plots); :mod:`ngt_fullcar.render` turns it into
+numbers only (no prose, no plots); ``ngt_fullcar.render`` turns it into
 markdown, CSV, PNG and HTML. ``meta`` says how it was made: the command, the
 settings, the software.
 """
@@ -46,7 +46,7 @@ class Result:
 
     @classmethod
     def load(cls, path: str | Path, kind: str | None = None) -> "Result":
-        """Read a result written by :meth:`save` (``kind`` checked if given)."""
+        """Read a result written by ``save`` (``kind`` checked if given)."""
         path = Path(path)
         d = read_json(path, UserError, "does not exist (run the study first)")
         if not isinstance(d, dict):

@@ -3,22 +3,22 @@
 What this study does (issue 4, items 5 and 6):
 
 1. **Tuned k_pi beside the study's tables.** Den Hartog equal-peak tuning of the
-   car-body transfer function |z_c / z_0| (:func:`ngt_fullcar.design.tune_k_pi`)
+   car-body transfer function |z_c / z_0| (``ngt_fullcar.design.tune_k_pi``)
    for the Manchester benchmark 1 quarter car (Table 4.6: alpha 10/20/50/100 ->
    2320/4200/10300/21500 N/m) and the NGT quarter car (Table 4.11: alpha 50 ->
    6700 N/m), with three choices of the amplitude X of z_pi - z_c that sets the
    equivalent damping c_fda(w) = 8/(3 pi) C_q w X:
 
    * the study's X = 1.5 mm (section 4.3.2, read from its alpha = 10 Dymola run);
-   * the quasi-linear estimate (:func:`ngt_fullcar.design.random_amplitude`),
+   * the quasi-linear estimate (``ngt_fullcar.design.random_amplitude``),
      iterated with the tuning until X and k_pi agree;
    * the nonlinear estimate: X = sqrt(2) rms(z_pi - z_c) of an Exudyn time
-     simulation of the FDA quarter car (:mod:`ngt_fullcar.model.quarter_car`),
+     simulation of the FDA quarter car (``ngt_fullcar.model.quarter_car``),
      iterated with the tuning in the same way (the study's Fig. 4.4 loop).
 
 2. **Transfer functions** like the study's Fig. 4.10-4.13: |z_c/z_0| without FDA,
    with the equal-peak FDA, and with k_pi x 0.5 and x 2.
-3. **The alpha iteration** (:func:`ngt_fullcar.design.design_fda`).
+3. **The alpha iteration** (``ngt_fullcar.design.design_fda``).
 4. **The k_pi sweep** like the study's Fig. 4.19: rms car-body displacement and
    acceleration against k_pi, from nonlinear Exudyn time simulations (if the
    Exudyn quarter car is usable; otherwise quasi-linear only, which the outputs
@@ -219,7 +219,7 @@ def nonlinear_run(car: str, fda: FDAParams | None, u: np.ndarray, step: float,
 
 
 def nonlinear_mean(car, fda, exc, cfg, inputs) -> dict:
-    """Seed mean of :func:`nonlinear_run` (and the per-seed values)."""
+    """Seed mean of ``nonlinear_run`` (and the per-seed values)."""
     runs = [nonlinear_run(car, fda, inputs.get(exc, s), cfg.step_s, cfg.settle_s)
             for s in cfg.seeds]
     out = {k: float(np.mean([r[k] for r in runs])) for k in runs[0]}

@@ -5,7 +5,7 @@ Case 5's geometry (Table 5.1) as
 * **passive**: the study's FDA;
 * **orifice**: with the best orifice of a sweep of its diameter. The sweep is done in
   the frequency domain (the quasi-linear full car,
-  :func:`ngt_fullcar.linear.fullcar_quasi_linear`, statistical linearization of the
+  ``ngt_fullcar.linear.fullcar_quasi_linear``, statistical linearization of the
   quadratic loss), best = the largest mean reduction over the bands; the chosen
   orifice is then run in the time domain;
 * **active**: the controlled cross-section with each controller (skyhook, adaptive).
@@ -19,7 +19,7 @@ position get a mean and a 95 % Student-t interval. One seed of the longest band 
 again with the FDA as FMU: the largest relative difference of the rms values at the
 three floor points is ``fmu_vs_native_max_rms_diff``.
 
-:func:`compute` returns a Result of kind ``fda_variants``; the render layer writes
+``compute`` returns a Result of kind ``fda_variants``; the render layer writes
 ``fda_variants.md``, ``.json`` and a figure.
 """
 

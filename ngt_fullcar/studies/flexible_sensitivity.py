@@ -9,7 +9,7 @@
 * The check of the linear flexible model: the time-domain dynamic rms of the flexible
   baseline (``check_seeds`` seeds) against the frequency-domain rms at the three points.
 
-:func:`compute` returns a Result of kind ``flexible_sensitivity``.
+``compute`` returns a Result of kind ``flexible_sensitivity``.
 """
 
 from __future__ import annotations

@@ -1,9 +1,9 @@
 """Robust multi-objective design of the FDA (the study's section 6.3 next step).
 
 Search: pymoo's NSGA-II on the quasi-linear full car
-(:func:`ngt_fullcar.linear.fullcar_quasi_linear`, statistical linearization of the
+(``ngt_fullcar.linear.fullcar_quasi_linear``, statistical linearization of the
 quadratic loss, Gaussian law), each design evaluated in every scenario of
-:data:`DEFAULT_SCENARIOS` (wavelength band x speed [x car body]). The objectives,
+``DEFAULT_SCENARIOS`` (wavelength band x speed [x car body]). The objectives,
 all minimized, are robust ratios to the conventional car in the same scenario:
 
 * ``centre``: the centre floor rms acceleration;
@@ -114,8 +114,8 @@ class OptimizationConfig:
     Parameters
     ----------
     bounds : dict name -> (low, high)
-        Design variables of :data:`DEFAULT_BOUNDS` (all of them) and any of
-        :data:`OPTIONAL_BOUNDS`.
+        Design variables of ``DEFAULT_BOUNDS`` (all of them) and any of
+        ``OPTIONAL_BOUNDS``.
     scenarios : tuple of Scenario
     robust : "worst" or "mean_k_sd"; k : the k of mean + k sd
     stroke_sigmas : multiple of sigma in the stroke and force constraints (3)
@@ -223,7 +223,7 @@ def check_bounds(bounds: dict) -> None:
 
 
 def config_from_toml(path, **overrides) -> OptimizationConfig:
-    """An :class:`OptimizationConfig` from a TOML file: ``[bounds]``, ``[constraints]``,
+    """An ``OptimizationConfig`` from a TOML file: ``[bounds]``, ``[constraints]``,
     ``[robust]``, ``[search]`` tables (every key optional)."""
     data = read_toml(path)
     allowed = {"bounds", "constraints", "robust", "search"}
@@ -382,8 +382,24 @@ def _make_problem(cfg: OptimizationConfig, base: dict, runner=None):
 
 
 def search(cfg: OptimizationConfig, base: dict, jobs: int = 1, scheduler: str | None = None,
-           checkpoint: Path | None = None, progress: bool = True) -> dict:
-    """NSGA-II on the quasi-linear model; resumes from ``checkpoint`` (one per generation)."""
+           checkpoint: Path | None = None, progress: bool = True, make_problem=None,
+           stamp: str | None = None) -> dict:
+    """NSGA-II on the quasi-linear model; resumes from ``checkpoint`` (one per generation).
+
+    Parameters
+    ----------
+    cfg : OptimizationConfig or any config with ``pop_size``, ``n_gen``, ``seed``, ``names``
+    base : dict
+        The baselines the problem compares with.
+    jobs, scheduler
+        Processes of a local pool, or a Dask scheduler's address.
+    checkpoint : Path, optional
+    progress : bool
+    make_problem : callable, optional
+        ``make_problem(cfg, base, runner)`` -> a pymoo problem (default this module's).
+    stamp : str, optional
+        What a checkpoint must match (default ``fingerprint`` of ``cfg``).
+    """
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.termination import get_termination
 
@@ -398,9 +414,9 @@ def search(cfg: OptimizationConfig, base: dict, jobs: int = 1, scheduler: str | 
         from pymoo.parallelization import StarmapParallelization
         pool = multiprocessing.get_context("spawn").Pool(jobs)
         runner = StarmapParallelization(pool.starmap)
-    problem = _make_problem(cfg, base, runner)
+    problem = (make_problem or _make_problem)(cfg, base, runner)
     algo = None
-    stamp = fingerprint(cfg)
+    stamp = stamp or fingerprint(cfg)
     if checkpoint is not None and checkpoint.exists():
         try:
             with open(checkpoint, "rb") as fh:
@@ -444,8 +460,13 @@ def search(cfg: OptimizationConfig, base: dict, jobs: int = 1, scheduler: str | 
             client.close()
     res = algo.result()
     X = np.atleast_2d(res.X) if res.X is not None else np.zeros((0, len(cfg.names)))
-    F = np.atleast_2d(res.F) if res.F is not None else np.zeros((0, len(OBJECTIVES)))
-    return {"X": X, "F": F, "n_evals": int(algo.evaluator.n_eval), "n_gen": int(algo.n_gen - 1)}
+    F = np.atleast_2d(res.F) if res.F is not None else np.zeros((0, problem.n_obj))
+    feasible = res.X is not None
+    if not feasible and algo.opt is not None and len(algo.opt):
+        # no design meets the constraints: the least infeasible ones (pymoo's opt)
+        X, F = np.atleast_2d(algo.opt.get("X")), np.atleast_2d(algo.opt.get("F"))
+    return {"X": X, "F": F, "n_evals": int(algo.evaluator.n_eval), "n_gen": int(algo.n_gen - 1),
+            "feasible": feasible}
 
 
 def checkpoint_path(runner: Runner) -> Path:

@@ -21,9 +21,9 @@ SpectrumBand
 ----------
 The study names the spectra but neither the level nor the band of its "standard
 German track", and its numbers cannot come from the published levels: with the
-German high-speed spectrum (:func:`ngt_fullcar.track.psd.german_psd`, = ERRI B176
+German high-speed spectrum (``ngt_fullcar.track.psd.german_psd``, = ERRI B176
 "vertical-low"/"-high") no level and band gives both conventional baselines (the
-linear models give MB1/NGT = 1.3-2.3, the study 0.74; :func:`baseline_calibration`),
+linear models give MB1/NGT = 1.3-2.3, the study 0.74; ``baseline_calibration``),
 and the road spectrum of Table C.1 as printed gives 7 m/s^2 instead of 0.478 m/s^2.
 Because the FDA is nonlinear (its equivalent damping grows with its stroke), its
 effect depends on the excitation level, and the one level the study does give is
@@ -40,7 +40,7 @@ the conventional car's rms acceleration. So the tables use (``matched``):
 ``published-short`` (German "low" as published, 3-25 m, the ERRI measured range;
 road as printed) and ``published-long`` (German "low", 3-150 m) are run beside it.
 
-* Random-phase synthesis (as :mod:`ngt_fullcar.track.irregularities`) on the grid
+* Random-phase synthesis (as ``ngt_fullcar.track.irregularities``) on the grid
   dx = v h, so each time step reads one exact sample; the irregularity fades in with
   a raised cosine over the first 2 s; evaluation from 10 s to the end (the study's
   rail figures start at 10 or 15 s).
@@ -86,7 +86,7 @@ RAIL_LONG = SpectrumBand("german-low", 3.0, 150.0, _V_RAIL)
 def linear_baseline_rms(car: str, exc: SpectrumBand) -> float:
     """Frequency-domain rms car-body acceleration of the conventional quarter car [m/s^2].
 
-    Road: :func:`linear.road_quarter_car`; rail: :func:`linear.rail_quarter_car_track`
+    Road: ``linear.road_quarter_car``; rail: ``linear.rail_quarter_car_track``
     (rigid contact), for the one-sided spectrum of ``exc`` over its band.
     """
     if car == "road":
@@ -214,11 +214,11 @@ EXCITATION_CONFIGS = ("matched", "published-short", "published-long")
 
 
 def excitation(car: str, config: str = "matched") -> SpectrumBand:
-    """The excitation of a car for one of :data:`EXCITATION_CONFIGS`.
+    """The excitation of a car for one of ``EXCITATION_CONFIGS``.
 
     * ``matched`` (the tables): rail - German high-speed spectrum shape, 3-150 m,
       level scaled so the linear baseline equals the study's conventional rms
-      (:func:`level_matched`); road - Table C.1 "bad unfortified road", 0.5-100 m,
+      (``level_matched``); road - Table C.1 "bad unfortified road", 0.5-100 m,
       scaled the same way;
     * ``published-short``: rail - German "low" level as published, 3-25 m (the ERRI
       measured range); road - Table C.1 as printed;
@@ -240,7 +240,7 @@ def baseline_calibration(levels=("low", "high"),
                          bands=((3.0, 25.0), (3.0, 150.0), (1.0, 150.0))) -> list[dict]:
     """Linear rms car-body acceleration of the rail baselines for published spectra and bands.
 
-    The evidence for :func:`level_matched`: no published level and band gives both
+    The evidence for ``level_matched``: no published level and band gives both
     of the study's baselines.
     """
     rows = []
@@ -259,9 +259,9 @@ def quasi_linear_reduction(car: str, variant: str, exc: SpectrumBand | None = No
     """The study's design model: change of rms car-body acceleration with c_fda(w, X).
 
     c_fda(w) = 8/(3 pi) C_q w X (Eq. 2.43) with the self-consistent X = sqrt(2)
-    sigma_rel (Brent; :func:`ngt_fullcar.design.random_amplitude` for the rail cars),
+    sigma_rel (Brent; ``ngt_fullcar.design.random_amplitude`` for the rail cars),
     then the frequency-domain rms of the linear quarter car (rail: on track B, rigid
-    contact; road: :func:`ngt_fullcar.linear.road_quarter_car`).
+    contact; road: ``ngt_fullcar.linear.road_quarter_car``).
     """
     exc = exc or excitation(car)
     fda = preset(variant)
@@ -327,7 +327,7 @@ def compute(seeds=tuple(range(1, 11)), k_pi_factors=(0.5, 1.0, 2.0), duration: f
         gives the table row
     k_pi_factors : the NGT k_pi sensitivity (factors on the study's 6700 N/m), run with
         the first of ``configs``
-    configs : excitation configurations (:data:`EXCITATION_CONFIGS`); the first is the table's
+    configs : excitation configurations (``EXCITATION_CONFIGS``); the first is the table's
     """
     seeds = [check_seed(s) for s in seeds]
     if not seeds:

@@ -4,7 +4,7 @@ The Exudyn full car gives, at 440 km/h with ERRI vertical-high + crosslevel-high
 in 3-150 m, rms floor accelerations of 0.31/0.27/0.48 m/s^2 (front/centre/rear)
 and Wz ~2.4 at the centre; the study's Table 5.2 has 0.1778 m/s^2 and Wz 1.72
 (position not stated). This study quantifies, with the LINEAR full car in the
-frequency domain (:func:`ngt_fullcar.linear.full_car`; fast, no time
+frequency domain (``ngt_fullcar.linear.full_car``; fast, no time
 simulation), how the baseline rms, the Sperling-weighted rms
 
     a_w^2 = int B_v(f)^2 |H(f)|^2 S(f) df      (comfort.sperling_b)
@@ -12,12 +12,12 @@ simulation), how the baseline rms, the Sperling-weighted rms
 and Wz = 4.42 a_w^0.3 depend on the wavelength band, the irregularity level, the
 car-body inertias, the bogie distance, the secondary damping, the measurement
 position and the speed; and, for the five FDA cases of Table 5.1 (quasi-linear,
-:func:`ngt_fullcar.linear.fullcar_quasi_linear`), how their reductions depend on
+``ngt_fullcar.linear.fullcar_quasi_linear``), how their reductions depend on
 the band. It also states the quasi-static content that the study's numbers imply.
 
 Spectra: one-sided spatial PSDs S(Omega) [m^2/(rad/m)]; the integrals run over
 Omega in [2 pi/lambda_max, 2 pi/lambda_min] on a log grid (trapezoid in Omega),
-the conventions of :func:`ngt_fullcar.linear.rms_from_psd`. The vertical profile
+the conventions of ``ngt_fullcar.linear.rms_from_psd``. The vertical profile
 is shared by both rails, the crosslevel adds +-0.75 phi; the two are independent.
 On the car-body centre line (where the floor points are) the crosslevel gives
 exactly nothing (roll is decoupled from bounce and pitch in the symmetric car),
@@ -67,7 +67,7 @@ def floor_spectra(sysm: L.LinearSystem, speed: float, lambda_min: float, lambda_
 
     Parameters
     ----------
-    sysm : a full car (:func:`ngt_fullcar.linear.full_car`), FDA damping already set
+    sysm : a full car (``ngt_fullcar.linear.full_car``), FDA damping already set
     speed : [m/s]
     lambda_min, lambda_max : wavelength band [m]
     level : "low" or "high" (ERRI B176 vertical-<level> and crosslevel-<level>)
@@ -230,7 +230,7 @@ def _lists(obj):
 def cumulative_band(spec: dict, lambda_max_values) -> dict:
     """rms, a_w, Wz per position for bands [lambda_min, lambda_max] cut from ONE spectrum.
 
-    ``spec`` is a :func:`floor_spectra` result over the widest band; the integral from
+    ``spec`` is a ``floor_spectra`` result over the widest band; the integral from
     Omega = 2 pi / lambda_max to the top of the grid is the cumulative trapezoid from
     the top, interpolated linearly in Omega at the lower limit.
     """

@@ -3,7 +3,7 @@
 Two methods (docs/studies/stability.md):
 
 * **linear**: the eigenvalues of the linear model over speed
-  (:func:`ngt_fullcar.stability.linear_stability`); the critical speed, the hunting
+  (``ngt_fullcar.stability.linear_stability``); the critical speed, the hunting
   frequency, the mode (by kinetic energy) and every unstable range;
 * **time domain** (``time_domain=True``): Exudyn runs on ideal straight track after a
   lateral disturbance of the wheelsets, at constant speed; the growth rate of the
@@ -32,12 +32,12 @@ CONICITY_RANGE = (0.0, 0.6)
 
 @dataclass(frozen=True)
 class StabilityConfig:
-    """What :func:`compute` does.
+    """What ``compute`` does.
 
     Parameters
     ----------
     vehicle : {"ngt", "mb1"}
-        The parameter set (:data:`ngt_fullcar.parameters.VEHICLES`).
+        The parameter set (``ngt_fullcar.parameters.VEHICLES``).
     conicities : tuple of float
         Equivalent conicities [-], each in (0, 0.6].
     overrides : dict, optional

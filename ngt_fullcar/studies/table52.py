@@ -6,8 +6,8 @@ FMU. The first seed gives the row of the table (the study had one realization);
 all seeds give the mean and the 95 % confidence interval (Student t) of each case's
 reduction of the rms car-body vertical acceleration.
 
-:func:`compute` returns a :class:`~ngt_fullcar.studies.base.Result` of kind
-``table52``; :mod:`ngt_fullcar.render.table52` writes ``table_5_2.md``, ``.csv`` and
+``compute`` returns a ``ngt_fullcar.studies.base.Result`` of kind
+``table52``; ``ngt_fullcar.render.table52`` writes ``table_5_2.md``, ``.csv`` and
 the comfort report from it.
 """
 

@@ -1,6 +1,6 @@
 """The FDA as a yaw damper: stability, lateral comfort and curving against the conventional.
 
-For each design (:data:`DESIGNS`: the conventional yaw damper, the yaw FDA matched to its
+For each design (``DESIGNS``: the conventional yaw damper, the yaw FDA matched to its
 damping in its place, case 5's FDA in parallel with it), three questions
 (docs/studies/yaw_fda.md):
 
@@ -59,12 +59,12 @@ QUANTITIES = {
 
 @dataclass(frozen=True)
 class YawStudyConfig:
-    """What :func:`compute` does.
+    """What ``compute`` does.
 
     Parameters
     ----------
     designs : tuple of str
-        Keys of :data:`DESIGNS`.
+        Keys of ``DESIGNS``.
     conicities : tuple of float
         Of the critical-speed curve, each in (0, 0.6].
     time_domain_conicities : tuple of float
@@ -112,7 +112,7 @@ class YawStudyConfig:
         return p.replace(yaw_fda=YAW_FDA_PRESETS[preset]) if preset else p
 
     def overrides(self, name: str) -> dict:
-        """The design as tables for :class:`NonlinearConfig`."""
+        """The design as tables for ``NonlinearConfig``."""
         yd, preset = DESIGNS[name]
         d = {"lateral": {"yaw_damper": yd}}
         if preset:

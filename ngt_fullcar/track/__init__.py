@@ -1,6 +1,6 @@
 """Track excitation: ERRI B176 spectra, random-phase irregularities, Test Track 3 geometry.
 
-Plain numpy/scipy. The Exudyn model uses :func:`build_excitation`::
+Plain numpy/scipy. The Exudyn model uses ``build_excitation``::
 
     from ngt_fullcar.track import build_excitation
     exc = build_excitation(track, vehicle.wheelset_x, speed, duration, seed)

@@ -31,7 +31,7 @@ GRID_MARGIN = 10.0
 
 
 class Excitation:
-    """Track excitation of one run; build it with :func:`build_excitation`.
+    """Track excitation of one run; build it with ``build_excitation``.
 
     Attributes
     ----------
@@ -167,7 +167,7 @@ class Excitation:
         return zl, zr
 
     def rates(self, t) -> tuple[np.ndarray, np.ndarray]:
-        """Time derivatives of :meth:`heights` [m/s]: speed * dz/ds, same shapes."""
+        """Time derivatives of ``heights`` [m/s]: speed * dz/ds, same shapes."""
         s = self._wheel_s(t)
         dl = np.zeros(s.shape)
         dr = np.zeros(s.shape)
@@ -248,7 +248,7 @@ def build_excitation(track: TrackParams, wheel_x, speed: float, duration: float,
         Contact-point half distance b [m]; z_left/right = z_v +- b phi.
     lateral : bool
         Also the alignment irregularity and the lateral track position
-        (:meth:`Excitation.lateral`; the car in 3-D).
+        (``Excitation.lateral``; the car in 3-D).
 
     Returns
     -------
@@ -274,10 +274,10 @@ def raised_cosine(t: np.ndarray, duration: float) -> np.ndarray:
 class RailInputs:
     """Rail heights (and rates) under the left and right wheel of every wheelset, on t_k = k h.
 
-    The irregularities fade in with :func:`raised_cosine` over ``fade_in`` seconds, so
+    The irregularities fade in with ``raised_cosine`` over ``fade_in`` seconds, so
     that a run starts from the static equilibrium; the design geometry starts on a
     straight at zero height and needs no ramp. Rates are the exact time derivatives of
-    the faded heights. :meth:`block` evaluates any range of steps, so a run can take its
+    the faded heights. ``block`` evaluates any range of steps, so a run can take its
     inputs in blocks and hold only one block in memory.
 
     Columns are wheelset-major, left then right.
@@ -307,7 +307,7 @@ class RailInputs:
         return self.at(np.arange(k0, min(k1, self.n_steps + 1)), rates)
 
     def at(self, k, rates: bool = False) -> np.ndarray:
-        """The rows of :meth:`block` at the steps ``k`` (any integer array in 0 .. n_steps)."""
+        """The rows of ``block`` at the steps ``k`` (any integer array in 0 .. n_steps)."""
         t = np.asarray(k, dtype=int) * self.step
         out = self._heights(t, rates)
         if not self.lateral:
@@ -352,7 +352,7 @@ class RailInputs:
 
 def rail_inputs(track: TrackParams, wheel_x, speed: float, duration: float, seed: int,
                 n_steps: int, step: float, fade_in: float, semi_width: float):
-    """All rail heights and rates of a run at once (see :class:`RailInputs`).
+    """All rail heights and rates of a run at once (see ``RailInputs``).
 
     Returns
     -------

@@ -279,6 +279,6 @@ def curve_600() -> Layout:
 
 
 def layout(name: str) -> Layout:
-    """The layout called ``name`` (one of :data:`ngt_fullcar.parameters.LAYOUT_NAMES`)."""
+    """The layout called ``name`` (one of ``ngt_fullcar.parameters.LAYOUT_NAMES``)."""
     check_choice("layout", name, LAYOUT_NAMES)
     return {"test-track-3": test_track_3, "curve-r600": curve_600}.get(name, straight)()

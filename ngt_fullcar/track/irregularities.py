@@ -25,7 +25,7 @@ seed gives bit-identical profiles, and changing the band [lambda_min,
 lambda_max] leaves the phases of the remaining components unchanged. Vertical
 and crosslevel use independent streams spawned from ``SeedSequence(seed)``.
 
-Defaults (in :class:`ngt_fullcar.parameters.TrackParams`): 3 m to 150 m, dx =
+Defaults (in ``ngt_fullcar.parameters.TrackParams``): 3 m to 150 m, dx =
 0.1 m. 3 m is the short end of ERRI B176's measured range; 150 m reaches 0.8 Hz
 at 440 km/h, below car-body bounce and pitch, as EN 14363 (D2 range) asks at high
 speed; 0.1 m gives 30 points per shortest wave.
@@ -82,7 +82,7 @@ def synthesize(n: int, dx: float, psd: str | Callable, lambda_min: float, lambda
     dx : float
         Grid spacing [m].
     psd : str or callable
-        ERRI B176 spectrum name (:data:`ngt_fullcar.parameters.PSD_NAMES`), or any
+        ERRI B176 spectrum name (``ngt_fullcar.parameters.PSD_NAMES``), or any
         one-sided spectrum as a function Omega [rad/m] -> S(Omega).
     lambda_min, lambda_max : float
         Wavelength band synthesized [m].

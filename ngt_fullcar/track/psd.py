@@ -63,7 +63,7 @@ def erri_psd(name: str, omega) -> np.ndarray:
     Parameters
     ----------
     name : str
-        One of :data:`ngt_fullcar.parameters.PSD_NAMES`.
+        One of ``ngt_fullcar.parameters.PSD_NAMES``.
     omega : array_like
         Angular spatial frequency Omega = 2 pi / lambda [rad/m], >= 0.
 
@@ -129,7 +129,7 @@ def road_psd(omega) -> np.ndarray:
     return b0 / (a0 + w2 * (a2 + w2 * a4))
 
 
-#: spectra a :class:`SpectrumBand` can name: the ERRI B176 rows, the German high-speed
+#: spectra a ``SpectrumBand`` can name: the ERRI B176 rows, the German high-speed
 #: spectrum ("german-low/high", = ERRI vertical-low/high) and the road of Table C.1
 SPECTRA = PSD_NAMES + ("german-low", "german-high", "bad-unfortified-road")
 
@@ -139,12 +139,12 @@ class SpectrumBand:
     """A one-sided spatial spectrum in a wavelength band, at a speed, times a level factor.
 
     The excitation of the quarter-car and design studies (the full car uses
-    :class:`~ngt_fullcar.track.excitation.Excitation` with two rails and a layout).
+    ``ngt_fullcar.track.excitation.Excitation`` with two rails and a layout).
 
     Attributes
     ----------
     psd : str
-        One of :data:`SPECTRA`.
+        One of ``SPECTRA``.
     lambda_min, lambda_max : float
         Wavelength band [m].
     speed : float

@@ -1,11 +1,11 @@
-"""The vehicle as data (:class:`Vehicle`): described once, read by two interpreters.
+"""The vehicle as data (``Vehicle``): described once, read by two interpreters.
 
-* :mod:`~ngt_fullcar.vehicle.description`: bodies, points, wheel inputs, sensors;
-* :mod:`~ngt_fullcar.vehicle.elements`: the force-element kinds, one module each;
-* :mod:`~ngt_fullcar.vehicle.ngt`: the NGT car's topology, from the parameters.
+* ``ngt_fullcar.vehicle.description``: bodies, points, wheel inputs, sensors;
+* ``ngt_fullcar.vehicle.elements``: the force-element kinds, one module each;
+* ``ngt_fullcar.vehicle.ngt``: the NGT car's topology, from the parameters.
 
-The linear model (:func:`ngt_fullcar.linear.assemble`) and the Exudyn builder
-(:func:`ngt_fullcar.model.fullcar.build_vehicle`) both read a :class:`Vehicle`, each
+The linear model (``ngt_fullcar.linear.assemble``) and the Exudyn builder
+(``ngt_fullcar.model.fullcar.build_vehicle``) both read a ``Vehicle``, each
 with its own kinematics.
 """
 

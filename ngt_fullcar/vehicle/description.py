@@ -1,11 +1,11 @@
 """The vehicle as data: bodies, points, force elements, wheel inputs and sensors.
 
-A :class:`Vehicle` is a frozen description that two interpreters read, each with its
+A ``Vehicle`` is a frozen description that two interpreters read, each with its
 own kinematics, so that one checks the other:
 
-* the linear model (:func:`ngt_fullcar.linear.assemble`): rows of linearized point
+* the linear model (``ngt_fullcar.linear.assemble``): rows of linearized point
   kinematics, constant M, C, K;
-* the Exudyn builder (:func:`ngt_fullcar.model.fullcar.build_vehicle`): Tait-Bryan
+* the Exudyn builder (``ngt_fullcar.model.fullcar.build_vehicle``): Tait-Bryan
   nodes, markers at the points, connectors and the linear network.
 
 Conventions (docs/architecture.md): x forward, y left, z up; SI; a body's point is
@@ -43,10 +43,10 @@ class Body:
     position : tuple of 3 floats
         Reference position of the centre of mass [m].
     free : tuple of str
-        The free coordinates, from :data:`COORDS`, in the order the linear model numbers
+        The free coordinates, from ``COORDS``, in the order the linear model numbers
         them; the others are held at their reference.
     flexible : object, optional
-        The elastic modes of a flexible car body (:class:`ngt_fullcar.carbody.CarbodyFE`):
+        The elastic modes of a flexible car body (``ngt_fullcar.carbody.CarbodyFE``):
         each of its points then also moves by the modal deflection.
     """
 
@@ -123,7 +123,7 @@ class Vehicle:
     """The whole car as data: what both interpreters read.
 
     ``elements`` are in assembly order; each is an instance of one of the kinds of
-    :mod:`ngt_fullcar.vehicle.elements`.
+    ``ngt_fullcar.vehicle.elements``.
     """
 
     name: str

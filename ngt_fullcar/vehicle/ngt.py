@@ -1,10 +1,10 @@
-"""The NGT car (and any car of the same layout) as a :class:`~ngt_fullcar.vehicle.Vehicle`.
+"""The NGT car (and any car of the same layout) as a ``ngt_fullcar.vehicle.Vehicle``.
 
 The topology is written once, here: a car body on two bogies, each with two wheelsets,
 track model B under each wheelset, a secondary suspension point on each side of each
 bogie (with an FDA where the case has one), a primary spring per axle box and a
-wheel-rail contact per wheel. :func:`describe` reads the numbers from
-:class:`~ngt_fullcar.parameters.ModelParams`.
+wheel-rail contact per wheel. ``describe`` reads the numbers from
+``ngt_fullcar.parameters.ModelParams``.
 
 The vertical model
 ------------------
@@ -106,7 +106,7 @@ def describe(params: ModelParams, model: str | None = None) -> Vehicle:
         the four secondary points; None: the conventional car).
     model : {"vertical", "3d"}, optional
         The interpretation: the vertical model of the study, or the car in 3-D
-        (:func:`describe_3d`); default ``params.lateral.model``.
+        (``describe_3d``); default ``params.lateral.model``.
 
     Returns
     -------
@@ -188,10 +188,10 @@ def describe_3d(params: ModelParams) -> Vehicle:
       the lateral and longitudinal stiffness and the lateral damper at its shear centre;
       the anti-roll bar; the yaw dampers with their series stiffness; a lateral bump stop
       per bogie.
-    * **Contact**: :class:`~ngt_fullcar.vehicle.elements.WheelsetContact` per wheelset,
+    * **Contact**: ``ngt_fullcar.vehicle.elements.WheelsetContact`` per wheelset,
       conical profile of ``params.wheelrail.conicity``, Kalker's linear creep at the
       static wheel load (Hertz ellipse of the wheel radius and the rail crown).
-    * **Curves**: a :class:`~ngt_fullcar.vehicle.elements.CurveLoad` on every body.
+    * **Curves**: a ``ngt_fullcar.vehicle.elements.CurveLoad`` on every body.
     """
     v, ct, lt, wr = params.vehicle, params.contact, params.lateral, params.wheelrail
     if params.carbody.flexible:
@@ -308,8 +308,8 @@ def _path_fda(group: str, tag: str, car: str, bogie: str, fda, lt, axis) -> FdaE
 def contact_tables(params: ModelParams, load: float):
     """The contact tables of the car's wheel-rail law and the equivalent conicity of its
     linear model: (None, conicity) for the textbook conical contact with Kalker's linear
-    creep (:class:`WheelsetContact`); otherwise (tables, equivalent conicity) for
-    :class:`ProfileContact`: of the real profiles (at ``linear_amplitude``), or of the cone
+    creep (``WheelsetContact``); otherwise (tables, equivalent conicity) for
+    ``ProfileContact``: of the real profiles (at ``linear_amplitude``), or of the cone
     with Polach's creep."""
     wr, v = params.wheelrail, params.vehicle
     if wr.profile == "conical" and wr.creep == "linear":

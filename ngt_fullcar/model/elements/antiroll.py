@@ -1,4 +1,4 @@
-"""Exudyn builder of :class:`~ngt_fullcar.vehicle.elements.AntiRollBar`: on the linear network."""
+"""Exudyn builder of ``ngt_fullcar.vehicle.elements.AntiRollBar``: on the linear network."""
 
 from __future__ import annotations
 

@@ -10,11 +10,11 @@ from ..network import LinearNetwork
 class StepTask:
     """Work an element kind does in every step of a run (the FMU coupling, a controller).
 
-    The run (:func:`ngt_fullcar.simulate.run`) calls, in this order: the constructor
-    (before the system is assembled), :meth:`initialize` (after), :meth:`step_function`
+    The run (``ngt_fullcar.simulate.run``) calls, in this order: the constructor
+    (before the system is assembled), ``initialize`` (after), ``step_function``
     (the function ``f(t_next)`` the pre-step calls once per step after the inputs are
-    written; None: no step work), :meth:`series` and :meth:`summary` (after the solve),
-    :meth:`close` (on every way out).
+    written; None: no step work), ``series`` and ``summary`` (after the solve),
+    ``close`` (on every way out).
     """
 
     #: the task rewrites mass matrices during the run (the solver must not reuse them)

@@ -1,4 +1,4 @@
-"""Exudyn builder of :class:`~ngt_fullcar.vehicle.elements.BumpStop`: a symbolic connector."""
+"""Exudyn builder of ``ngt_fullcar.vehicle.elements.BumpStop``: a symbolic connector."""
 
 from __future__ import annotations
 

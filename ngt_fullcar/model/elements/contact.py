@@ -1,9 +1,9 @@
-"""Exudyn builder of :class:`~ngt_fullcar.vehicle.elements.WheelRailContact`.
+"""Exudyn builder of ``ngt_fullcar.vehicle.elements.WheelRailContact``.
 
 A vertical Cartesian spring-damper per wheel (the linearized Hertzian contact) between
 the rail marker of its track unit and the wheel point. The rail height under the wheel
 enters the contact law as a displacement: the run's
-:class:`~ngt_fullcar.model._exu.InputFeeder` writes the sampled heights into Exudyn
+``ngt_fullcar.model._exu.InputFeeder`` writes the sampled heights into Exudyn
 symbolic variables once per step (``model.var_names``, ``model.rate_names`` with contact
 damping), and the symbolic contact force reads them in C++.
 """

@@ -1,14 +1,14 @@
-"""Exudyn builder of :class:`~ngt_fullcar.vehicle.elements.FdaElement`, and its step work.
+"""Exudyn builder of ``ngt_fullcar.vehicle.elements.FdaElement``, and its step work.
 
-* ``fda_mode="native"``: the native element of :mod:`ngt_fullcar.model.fda_native` at its
+* ``fda_mode="native"``: the native element of ``ngt_fullcar.model.fda_native`` at its
   points on the network (the plunger a ``Mass1D``, its spring a connector to the bogie
   marker, its damper a connector with the quadratic pressure loss between the car-body
   marker and the plunger, both with exact point kinematics as the FMU path); a
-  controlled cross-section adds a :class:`~ngt_fullcar.model.fda_native.NativeController`
+  controlled cross-section adds a ``ngt_fullcar.model.fda_native.NativeController``
   task.
 * ``fda_mode="fmu"``: its forces as generalized forces on the coordinates of the same
-  points (:func:`~ngt_fullcar.model.fda_fmu_coupling.add_fmu_coordinate_loads`), driven
-  by a :class:`~ngt_fullcar.model.fda_fmu_coupling.FmuCoupling` task.
+  points (``ngt_fullcar.model.fda_fmu_coupling.add_fmu_coordinate_loads``), driven
+  by a ``ngt_fullcar.model.fda_fmu_coupling.FmuCoupling`` task.
 * ``fda_mode="none"``: nothing (the conventional car).
 """
 

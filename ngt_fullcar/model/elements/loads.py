@@ -1,4 +1,4 @@
-"""Exudyn builder of :class:`~ngt_fullcar.vehicle.elements.CurveLoad`: a symbolic load on y."""
+"""Exudyn builder of ``ngt_fullcar.vehicle.elements.CurveLoad``: a symbolic load on y."""
 
 from __future__ import annotations
 

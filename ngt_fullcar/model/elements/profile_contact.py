@@ -1,10 +1,10 @@
-"""Exudyn builder of :class:`~ngt_fullcar.vehicle.elements.ProfileContact`: real profiles.
+"""Exudyn builder of ``ngt_fullcar.vehicle.elements.ProfileContact``: real profiles.
 
 All wheelsets' contacts form one ``ObjectGenericODE2`` over the wheelset nodes and their
 rails' height nodes, with one Python force function that calls the compiled law
-(``model/contact_bank.c``, :class:`ContactBank`) once per residual for every wheel: the
+(``model/contact_bank.c``, ``ContactBank``) once per residual for every wheel: the
 contact tables are looked up and the creep law evaluated in C, never a Python call per
-wheel. Without a C compiler the Python twin (:mod:`ngt_fullcar.profiles.law`) runs
+wheel. Without a C compiler the Python twin (``ngt_fullcar.profiles.law``) runs
 instead, much slower.
 
 The rail inputs come from the run's input feeder: the element's step task copies, once per
@@ -76,7 +76,7 @@ class ContactBank:
     ----------
     tables : DynamicTables
     params : list of dict
-        Per wheelset (:func:`ngt_fullcar.profiles.law.wheelset_forces`).
+        Per wheelset (``ngt_fullcar.profiles.law.wheelset_forces``).
     use_c : bool
         Use the compiled law when a C compiler is there.
     """
@@ -177,7 +177,7 @@ class _InputTask(StepTask):
 
 
 def build(ctx: BuildContext, e: ProfileContact) -> None:
-    """Register the wheelset's inputs; the one object of all wheelsets comes in :func:`finish`."""
+    """Register the wheelset's inputs; the one object of all wheelsets comes in ``finish``."""
     mbs = ctx.mbs
     i = int(e.name.split("_")[1])
     if ctx.model.kappa_c_var is None:

@@ -1,4 +1,4 @@
-"""Exudyn builder of :class:`~ngt_fullcar.vehicle.elements.SpringDamper`: on the linear network."""
+"""Exudyn builder of ``ngt_fullcar.vehicle.elements.SpringDamper``: on the linear network."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ def build(ctx: BuildContext, e: SpringDamper) -> None:
     deflection on a flexible car body, which starts at its static sag: the element is
     preloaded there), one element per direction that carries stiffness or damping. In
     the car in 3-D the preload, which stays vertical, adds its geometric stiffness
-    (:meth:`~ngt_fullcar.model.network.LinearNetwork.geometric`). A secondary element is
+    (``ngt_fullcar.model.network.LinearNetwork.geometric``). A secondary element is
     also recorded for the stroke series.
     """
     d0 = ctx.static_offset(e.upper) - ctx.static_offset(e.lower)

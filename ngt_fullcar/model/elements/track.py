@@ -1,9 +1,9 @@
-"""Exudyn builder of :class:`~ngt_fullcar.vehicle.elements.TrackModelB`: linear, on the network.
+"""Exudyn builder of ``ngt_fullcar.vehicle.elements.TrackModelB``: linear, on the network.
 
 Per unit four ``Node1D`` coordinates: the rail-point heights left and right (at
 +-contact_semi_width on the sleeper; the sleeper's bounce is their mean, its roll their
 difference over the contact distance) and the two ballast heights, with constant M, K,
-D (:func:`track_matrices`) on the linear network. A constant force holds the static
+D (``track_matrices``) on the linear network. A constant force holds the static
 contact loads, so that zero coordinates are the static equilibrium. Zero-mass
 ``ObjectMass1D`` on the rail nodes give position markers at the physical rail points.
 """

@@ -1,23 +1,23 @@
-"""Exudyn builder of :class:`~ngt_fullcar.vehicle.elements.WheelsetContact`.
+"""Exudyn builder of ``ngt_fullcar.vehicle.elements.WheelsetContact``.
 
-The contact law is written once, exactly, in :func:`wheel_forces` (conical wheels on
+The contact law is written once, exactly, in ``wheel_forces`` (conical wheels on
 knife-edge rails, Kalker's linear creep; the forces at the rotated contact point). The
 builder splits it in two parts, so that no residual evaluates a long expression:
 
 * **the normal force** per wheel: a Cartesian connector (Exudyn's own point kinematics)
   between the rail point of the track unit and the wheel's point on the axle at
-  +-b0, with a short symbolic law (:func:`normal_force`): the Hertzian spring over the
+  +-b0, with a short symbolic law (``normal_force``): the Hertzian spring over the
   rail height and the conical rise s lambda (y - y_r);
 * **everything else** (creep forces, the lateral part of the normal force, their
   moments): linear in the motion and the inputs in the linear theory, so it goes on the
-  linear network as constant stiffness and damping blocks, taken from :func:`wheel_forces`
-  less :func:`normal_force` by complex-step differentiation about the reference
-  (:func:`rest_linearization`, exact to round-off); the input part (the track's lateral
+  linear network as constant stiffness and damping blocks, taken from ``wheel_forces``
+  less ``normal_force`` by complex-step differentiation about the reference
+  (``rest_linearization``, exact to round-off); the input part (the track's lateral
   position, the curvature) is one small symbolic load per wheelset.
 
-The two parts agree with :func:`wheel_forces` to first order in the motion (the
+The two parts agree with ``wheel_forces`` to first order in the motion (the
 difference is of the order r0 phi^2: the normal force acts at the axle height, not at
-the contact point r0 below; tests/test_lateral.py). :meth:`FullCarModel.series`
+the contact point r0 below; tests/test_lateral.py). ``FullCarModel.series``
 evaluates the same laws with numpy on the stored coordinates (the wheel forces Y and Q).
 
 The run writes the rail inputs into symbolic variables once per step: the rail heights
@@ -159,13 +159,13 @@ def _complex_step(f, z0: np.ndarray, h: float = 1e-30) -> np.ndarray:
 
 
 def rest_linearization(e: WheelsetContact, s: float, speed: float, x_ws: float):
-    """The linearization of :func:`wheel_forces` less :func:`normal_force` about the reference.
+    """The linearization of ``wheel_forces`` less ``normal_force`` about the reference.
 
     Returns
     -------
     (F0, Jq, Jv, Ju): the forces at the reference (7), and their derivatives with
     respect to the coordinates (7 x 7), the velocities (7 x 7) and the inputs
-    (7 x 5, :data:`INPUTS`).
+    (7 x 5, ``INPUTS``).
     """
     def rest(z):
         q, qd, u = z[:N_COORDS], z[N_COORDS:2 * N_COORDS], z[2 * N_COORDS:]

@@ -1,4 +1,4 @@
-"""Exudyn builder of :class:`~ngt_fullcar.vehicle.elements.YawDamper`: on the linear network.
+"""Exudyn builder of ``ngt_fullcar.vehicle.elements.YawDamper``: on the linear network.
 
 The series stiffness joins the bogie point to the damper's moving mass (a ``Node1D`` on
 the network, its mass in the network's mass matrix), the damper joins that mass to the

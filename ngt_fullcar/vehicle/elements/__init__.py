@@ -2,8 +2,8 @@
 
 Each kind is a frozen dataclass of its data (which points it joins, its parameters);
 the interpreters know how to assemble it: the linear model
-(:mod:`ngt_fullcar.linear.assembly`) and the Exudyn builder
-(:mod:`ngt_fullcar.model.elements`), each with its own kinematics.
+(``ngt_fullcar.linear.assembly``) and the Exudyn builder
+(``ngt_fullcar.model.elements``), each with its own kinematics.
 """
 
 from .antiroll import AntiRollBar

@@ -18,13 +18,13 @@ class WheelRailContact:
     wheel : str
         The wheel's point on the wheelset at the contact's lateral position.
     input : str
-        The :class:`~ngt_fullcar.vehicle.description.WheelInput` of the rail under it.
+        The ``ngt_fullcar.vehicle.description.WheelInput`` of the rail under it.
     k, c : float
         Contact stiffness [N/m] and damping [N s/m].
     preload : float
         Static wheel load [N] (compression at rest).
     track : str
-        The track unit (:class:`~ngt_fullcar.vehicle.elements.track.TrackModelB`) whose
+        The track unit (``ngt_fullcar.vehicle.elements.track.TrackModelB``) whose
         rail carries it.
     """
 

@@ -1,9 +1,9 @@
 """Wheel-rail contact of a wheelset on real (or tabulated) profiles, with saturating creep.
 
 The contact geometry comes as tables over the wheelset's lateral shift relative to its
-rails (:class:`~ngt_fullcar.profiles.dynamic.DynamicTables`), the law is
-:mod:`ngt_fullcar.profiles.law` (compiled for the time step). The linear model, which has
-no table, takes the equivalent cone: :meth:`ProfileContact.as_conical` at the amplitude
+rails (``ngt_fullcar.profiles.dynamic.DynamicTables``), the law is
+``ngt_fullcar.profiles.law`` (compiled for the time step). The linear model, which has
+no table, takes the equivalent cone: ``ProfileContact.as_conical`` at the amplitude
 ``linear_amplitude`` (EN 15302's harmonic linearization).
 """
 
@@ -21,7 +21,7 @@ class ProfileContact:
     Parameters
     ----------
     name, wheelset, track, inputs, lateral
-        As :class:`~ngt_fullcar.vehicle.elements.WheelsetContact`.
+        As ``ngt_fullcar.vehicle.elements.WheelsetContact``.
     tables : DynamicTables
         The contact tables (the same object for every wheelset of a car).
     r0, b0 : float

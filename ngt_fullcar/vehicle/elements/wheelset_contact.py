@@ -22,12 +22,12 @@ class WheelsetContact:
     wheelset : str
         The wheelset body.
     track : str
-        Its track unit (:class:`~ngt_fullcar.vehicle.elements.track.TrackModelB`).
+        Its track unit (``ngt_fullcar.vehicle.elements.track.TrackModelB``).
     inputs : tuple of 2 str
-        The :class:`~ngt_fullcar.vehicle.description.WheelInput` of the left and the right
+        The ``ngt_fullcar.vehicle.description.WheelInput`` of the left and the right
         rail (their heights).
     lateral : str
-        The :class:`~ngt_fullcar.vehicle.description.TrackInput` of its lateral rail position.
+        The ``ngt_fullcar.vehicle.description.TrackInput`` of its lateral rail position.
     lam, r0, b0 : float
         Conicity [-], rolling radius [m], half the contact-point distance [m].
     k, c : float
