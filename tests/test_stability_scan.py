@@ -99,3 +99,43 @@ def test_least_damped_per_kind(monkeypatch):
     assert_allclose(r.least_damped["wheelset"], [-3.0 + 2j * math.pi * 8.0] * 4)
     assert all(np.isnan(z) for z in r.least_damped["carbody"])
     assert_allclose(r.max_real, [-0.5] * 4)
+
+
+def test_small_instability_at_the_bottom_and_slow_modes(monkeypatch):
+    """A real part of +0.5 1/s at the lowest speed (below 1: the test of Re >= 0 is not
+    Re >= 1), and a slow oscillating car-body mode of 0.5 rad/s (an oscillation, however
+    slow: its imaginary part is above 1e-6, not above 1)."""
+    v_min, v1 = 20 / KMH, 30 / KMH
+
+    def eigen(veh, speed):
+        lam = np.array([0.5 * (v1 - speed) / (v1 - v_min) + 2j * math.pi * 5.0,
+                        -0.2 + 0.5j, -3.0 + 2j * math.pi * 8.0])
+        order = np.argsort(-lam.real)
+        labels = np.array(["bogie", "carbody", "wheelset"])[order].tolist()
+        return S.Eigen(speed, lam[order], np.eye(3)[:, order], labels,
+                       ["wheelset", "bogie", "carbody"], np.eye(3)[order])
+    monkeypatch.setattr(S, "eigen", eigen)
+    r = S.linear_stability(None, 300 / KMH, v_min, n=6)
+    assert_allclose(r.critical_speed, v_min, rtol=1e-12)
+    assert_allclose(r.unstable_ranges[0], [v_min, v1], rtol=1e-4)
+    assert_allclose(r.least_damped["carbody"], [-0.2 + 0.5j] * 6)
+    stable = S.StabilityResult(np.zeros(2), np.zeros(2), None, None, None)
+    assert stable.to_dict()["critical_speed_kmh"] is None
+
+
+def test_eigen_of_the_3d_car_labels_its_modes():
+    """The 3-D car at 100 km/h: every eigenvalue has a mode shape and a label; the kinetic
+    energy shares of a mode add up to 1 over the body kinds and the track; the slowest
+    oscillating modes (car-body sway and yaw, below 2 Hz) are the car body's, and those of
+    the track units (above 20 Hz, their own group) are not counted as any body's."""
+    from ngt_fullcar.parameters import ModelParams
+    from ngt_fullcar.vehicle import describe
+    p = ModelParams.from_dict({"lateral": {"model": "3d"}, "run": {"speed": 100 / KMH}})
+    e = S.eigen(describe(p), 100 / KMH)
+    assert e.speed == 100 / KMH
+    assert e.shapes.shape[1] == len(e.lam) == len(e.labels) == e.energy.shape[0]
+    assert_allclose(e.energy.sum(axis=1), 1.0, rtol=1e-9)
+    assert set(e.groups) >= {"carbody", "bogie", "wheelset", "track"}
+    slow = [lb for z, lb in zip(e.lam, e.labels) if 0.1 < z.imag / (2 * math.pi) < 1.2]
+    assert slow and all(lb == "carbody" for lb in slow)
+    assert any(lb == "track" for lb in e.labels)
