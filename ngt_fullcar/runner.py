@@ -412,9 +412,12 @@ class Runner:
                         bar.update()
             return None
         except BaseException:
-            broken = True
+            # Ctrl-C, SIGTERM, an error here: stop the workers; shutdown(wait=True) below
+            # then joins the pool's own thread (waiting for the workers to die first makes
+            # Python 3.11's pool thread fail on the cancelled futures)
             for f in futs:
                 f.cancel()
+            _terminate(pool)
             raise
         finally:
             if broken:
