@@ -59,6 +59,9 @@ SETUPS_3D = ("zoh3d", "baseline3d", "native3d", "profile3d")
 TARGETS = {"native_over_zoh": 10.0, "fmu_over_native": 1.2, "flexible_over_baseline": 1.3,
            "native3d_over_zoh3d": 15.0, "profile3d_over_zoh3d": 25.0, "peak_rss_mb": 250.0, "table52_wall_s": 240.0,
            "table52_quick_wall_s": 60.0, "help_wall_s": 1.0}
+#: the ratios of a run (numerator, denominator setup), in the order of the record
+RATIOS = (("native", "zoh"), ("baseline", "zoh"), ("fmu", "native"), ("flexible", "baseline"),
+          ("native3d", "zoh3d"), ("baseline3d", "zoh3d"), ("profile3d", "zoh3d"))
 RESULT_TAG = "NGT_BENCH_RESULT "
 ALLOCATION_WARNING = "memory allocations"
 
@@ -286,22 +289,8 @@ def run_bench(duration: float = 100.0, repeat: int = 1, setups=DEFAULT_SETUPS,
                 f"peak {rec['peak_rss_mb']:.0f} MB"
                 + (f", Newton/step {rec['newton_per_step']:.2f}" if "newton_per_step" in rec else ""))
     st = {s: _summary(r) for s, r in runs.items() if r}
-    ratios = {}
     w = {s: v["wall_s_median"] for s, v in st.items()}
-    if "native" in w and "zoh" in w:
-        ratios["native_over_zoh"] = w["native"] / w["zoh"]
-    if "baseline" in w and "zoh" in w:
-        ratios["baseline_over_zoh"] = w["baseline"] / w["zoh"]
-    if "fmu" in w and "native" in w:
-        ratios["fmu_over_native"] = w["fmu"] / w["native"]
-    if "flexible" in w and "baseline" in w:
-        ratios["flexible_over_baseline"] = w["flexible"] / w["baseline"]
-    if "native3d" in w and "zoh3d" in w:
-        ratios["native3d_over_zoh3d"] = w["native3d"] / w["zoh3d"]
-    if "baseline3d" in w and "zoh3d" in w:
-        ratios["baseline3d_over_zoh3d"] = w["baseline3d"] / w["zoh3d"]
-    if "profile3d" in w and "zoh3d" in w:
-        ratios["profile3d_over_zoh3d"] = w["profile3d"] / w["zoh3d"]
+    ratios = {f"{a}_over_{b}": w[a] / w[b] for a, b in RATIOS if a in w and b in w}
     out = {"benchmark": "ngt_fullcar speed",
            "settings": {"duration_s": duration, "repeat": repeat,
                         "exudyn_module": "safe" if safe else "fast",

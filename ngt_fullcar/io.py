@@ -148,6 +148,13 @@ def uniform_rate(t: np.ndarray, name: str) -> float:
     return 1.0 / step
 
 
+def user_cache_dir(name: str) -> Path:
+    """A folder of the per-user cache: ``$NGT_CACHE_DIR/<name>`` or
+    ``~/.cache/ngt_fullcar/<name>`` (contact tables, passed FMU checks)."""
+    base = os.environ.get("NGT_CACHE_DIR")
+    return (Path(base) if base else Path.home() / ".cache" / "ngt_fullcar") / name
+
+
 def regular_file(path: str | Path, what: str, max_bytes: int, error=UserError) -> Path:
     """``path`` if it is a regular file of at most ``max_bytes``, else ``error`` in one line.
 

@@ -302,6 +302,11 @@ class LateralParams(Params):
         """2 pi fda_linear_frequency [rad/s]."""
         return 2.0 * math.pi * self.fda_linear_frequency
 
+    def fda_linear_damping(self, fda: FDAParams) -> float:
+        """The equivalent damping of a yaw or lateral FDA's quadratic loss at the stated
+        amplitude and frequency, 8/(3 pi) C_q omega X [N s/m] (the linear model's)."""
+        return float(fda.equivalent_damping(self.fda_linear_omega, self.fda_linear_amplitude))
+
 
 _LT = LateralParams()
 #: the yaw FDA designs of docs/model/yaw_fda.md, from case 5's geometry and the

@@ -54,6 +54,27 @@ class Eigen:
         return float(self.lam.real.max())
 
 
+def _kept(lam: np.ndarray) -> np.ndarray:
+    """The eigenvalues a stability analysis looks at: one of each conjugate pair (and the
+    real ones), below :data:`MAX_OMEGA`."""
+    return (lam.imag >= -1e-9) & (np.abs(lam.imag) < MAX_OMEGA)
+
+
+def max_real_part(veh: Vehicle, speed: float) -> float:
+    """The largest real part of :func:`eigen`'s eigenvalues at ``speed`` [m/s], without the
+    mode shapes (eigenvalues only: what a search over designs needs).
+
+    Parameters
+    ----------
+    veh : Vehicle
+        A description of the car in 3-D.
+    speed : float
+        [m/s], > 0.
+    """
+    lam = scipy.linalg.eigvals(state_matrix(assemble(veh, speed=speed)))
+    return float(lam[_kept(lam)].real.max())
+
+
 def eigen(veh: Vehicle, speed: float) -> Eigen:
     """The car's eigenvalues at ``speed`` [m/s] (oscillating and real, up to 60 Hz).
 
@@ -66,7 +87,7 @@ def eigen(veh: Vehicle, speed: float) -> Eigen:
     """
     sysm = assemble(veh, speed=speed)
     lam, vec = scipy.linalg.eig(state_matrix(sysm))
-    keep = (lam.imag >= -1e-9) & (np.abs(lam.imag) < MAX_OMEGA)
+    keep = _kept(lam)
     lam, vec = lam[keep], vec[:sysm.n, keep]
     order = np.argsort(-lam.real)
     lam, vec = lam[order], vec[:, order]

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import shlex
 import sys
 from pathlib import Path
@@ -20,7 +19,7 @@ from ..constants import KMH
 from ..errors import ParameterError
 from ..errors import FMUError
 from ..fda import PRESETS, preset
-from ..io import atomic_write_json
+from ..io import atomic_write_json, user_cache_dir
 from ..model.fda_fmu import check_fmu, reference_check
 from ..parameters import (CREEP_LAWS, LATERAL_DAMPERS, PROFILES, VEHICLES, YAW_DAMPERS,
                           ModelParams)
@@ -201,8 +200,7 @@ FIRST_USE_CHECK = {"duration": 0.5, "dt": 2e-4, "tol": 0.01}
 def fmu_check_cache() -> Path:
     """Where passed first-use checks are remembered, by the FMU's digest:
     ``$NGT_CACHE_DIR/fmu_checks`` or ``~/.cache/ngt_fullcar/fmu_checks``."""
-    base = os.environ.get("NGT_CACHE_DIR")
-    return (Path(base) if base else Path.home() / ".cache" / "ngt_fullcar") / "fmu_checks"
+    return user_cache_dir("fmu_checks")
 
 
 def first_use_check(path) -> dict:

@@ -18,13 +18,12 @@ of A: Hertz's theory does not hold there and the real patch is long and narrow.
 from __future__ import annotations
 
 import hashlib
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from ..io import atomic_save_npz
+from ..io import atomic_save_npz, user_cache_dir
 from ..wheelrail import hertz_ellipse, kalker_coefficients
 from .geometry import ContactGeometry, ContactTable, contact_table
 
@@ -154,8 +153,7 @@ CACHE_VERSION = 2
 def cache_dir() -> Path:
     """Where computed contact tables are kept: ``$NGT_CACHE_DIR/contact`` or
     ``~/.cache/ngt_fullcar/contact``."""
-    base = os.environ.get("NGT_CACHE_DIR")
-    return (Path(base) if base else Path.home() / ".cache" / "ngt_fullcar") / "contact"
+    return user_cache_dir("contact")
 
 
 def profile_tables(g: ContactGeometry, E: float, nu: float, ref_load: float,

@@ -11,7 +11,10 @@ from . import markdown as md_
 from . import stability as r_stab
 
 
-def _pm(d: dict, fmt: str = ".3f") -> str:
+def _pm(d: dict | None, fmt: str = ".3f") -> str:
+    """``mean +- ci95`` of a statistic (the mean alone without an interval; ``-`` for none)."""
+    if d is None:
+        return "-"
     m, ci = d["mean"], d["ci95"]
     if ci is None or (isinstance(ci, float) and not math.isfinite(ci)):
         return format(m, fmt)

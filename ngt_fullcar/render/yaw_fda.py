@@ -9,17 +9,14 @@ from pathlib import Path
 
 from ..io import atomic_write_bytes, atomic_write_json
 from ..studies.base import finite
-
 from . import markdown as md_
+from .lateral import _pm
 from .plots import figure, save
+from .stability import _f
 
 _STYLES = {"linear": ("o-", "linear, stated amplitude"),
            "linear_onset": ("^:", "linear, vanishing amplitude"),
            "time_domain": ("s--", "run-down (cone, Polach)")}
-
-
-def _f(x, fmt: str = ".0f") -> str:
-    return "-" if x is None or (isinstance(x, float) and not math.isfinite(x)) else format(x, fmt)
 
 
 def _crit(row: dict, key: str, v_max: float) -> str:
@@ -28,16 +25,7 @@ def _crit(row: dict, key: str, v_max: float) -> str:
     v = row[key]["critical_speed_kmh"]
     if v is None:
         return f"> {v_max:g}"
-    return _f(v)
-
-
-def _pm(d: dict | None, fmt: str) -> str:
-    if d is None:
-        return "-"
-    m, ci = d["mean"], d["ci95"]
-    if ci is None or (isinstance(ci, float) and not math.isfinite(ci)):
-        return format(m, fmt)
-    return f"{format(m, fmt)} +- {format(ci, fmt)}"
+    return _f(v, ".0f")
 
 
 def plot(res: dict, folder: Path, command: str) -> list[Path]:
@@ -213,7 +201,7 @@ def write_optimization(result, out: str | Path) -> list[Path]:
         geo = ("conventional damper" if f is None else
                f"{n} x (alpha {f['alpha']:.4g}, R {1e3 * f['R']:.0f} mm, S {f['stroke']:.2f} m, "
                f"k {1e-6 * f['k_pi'] / n:.3g} MN/m), b {d['inertance_kg']:.0f} kg per side")
-        cs = "; ".join(f"{c['conicity']:g}: {_f(c['linear'])} / {_f(c['time_domain'])}"
+        cs = "; ".join(f"{c['conicity']:g}: {_f(c['linear'], '.0f')} / {_f(c['time_domain'], '.0f')}"
                        + ("*" if c["flag"] else "") for c in d["critical_speed_kmh"])
         cm = [_pm(d["comfort"][k]["wz_lateral_centre"], ".2f") for k in ("400 km/h", "440 km/h")]
         c440 = d["comfort"]["440 km/h"]

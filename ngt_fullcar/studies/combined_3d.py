@@ -13,7 +13,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from ..constants import KMH
 from ..errors import ParameterError
 from ..fda import preset
 from ..parameters import ModelParams
@@ -22,6 +21,7 @@ from ..simulate import software_versions
 from ..spec import RunSpec
 from ..stats import mean_ci95
 from .base import Result
+from .running_safety import on_real_profiles
 
 CASES = ("baseline", "case1", "case2", "case3", "case4", "case5")
 SPEEDS_KMH = (400.0, 440.0)
@@ -45,12 +45,8 @@ class CombinedConfig:
             raise ParameterError("cases must include 'baseline' (the reductions refer to it)")
 
     def spec(self, case: str, speed_kmh: float, k: int) -> RunSpec:
-        p = ModelParams.from_dict(
-            {"run": {"speed": speed_kmh / KMH, "seed": self.params.run.seed + k,
-                     "duration": self.duration_s},
-             "lateral": {"model": "3d"}, "track": {"layout": "test-track-3"},
-             "wheelrail": {"profile": "s1002-60e1", "creep": "polach"}},
-            self.params.replace(fda=None))
+        p = on_real_profiles(self.params.replace(fda=None), "test-track-3", speed_kmh,
+                             self.params.run.seed + k, self.duration_s)
         if case == "baseline":
             return RunSpec(p, "baseline", "none")
         return RunSpec(p.replace(fda=preset(case)), case, "native")

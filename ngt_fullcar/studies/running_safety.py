@@ -58,14 +58,21 @@ class SafetyConfig:
         out = []
         for _, lay, v, dur in self.cases:
             for k in range(self.seeds):
-                p = ModelParams.from_dict(
-                    {"run": {"speed": v / KMH, "seed": self.params.run.seed + k, "duration": dur},
-                     "lateral": {"model": "3d"}, "track": {"layout": lay},
-                     "wheelrail": {"profile": "s1002-60e1", "creep": "polach",
-                                   "friction": self.friction}},
-                    self.params.replace(fda=None))
+                p = on_real_profiles(self.params.replace(fda=None), lay, v,
+                                     self.params.run.seed + k, dur, self.friction)
                 out.append(RunSpec(p, "baseline", "none"))
         return out
+
+
+def on_real_profiles(base: ModelParams, layout: str, speed_kmh: float, seed: int,
+                     duration: float, friction: float = 0.4) -> ModelParams:
+    """``base`` as the car in 3-D on new S1002 wheels and 60E1 rails with Polach's creep,
+    on ``layout`` at ``speed_kmh`` [km/h] with irregularity ``seed`` for ``duration`` [s]
+    (the runs of the safety, yaw-FDA and combined studies)."""
+    return ModelParams.from_dict(
+        {"run": {"speed": speed_kmh / KMH, "seed": seed, "duration": duration},
+         "lateral": {"model": "3d"}, "track": {"layout": layout},
+         "wheelrail": {"profile": "s1002-60e1", "creep": "polach", "friction": friction}}, base)
 
 
 def compute(cfg: SafetyConfig, runner: Runner) -> Result:

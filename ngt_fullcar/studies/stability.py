@@ -180,7 +180,7 @@ def yaw_fda_linearization(fda, lt, suffix: str, c_parallel: float) -> dict:
     the FDA's share. M_f is b [[1, -1], [-1, 1]] plus the masses ``m_<suffix>`` on the
     plunger (m_pi + m_F alpha (1 + 2 beta)) and ``m_car_<suffix>`` on the frame
     (m_F (1 - alpha), negative: the fluid's lever)."""
-    c_fda = float(fda.equivalent_damping(lt.fda_linear_omega, lt.fda_linear_amplitude))
+    c_fda = lt.fda_linear_damping(fda)
     return {f"b_{suffix}": fda.inerter_constant, f"c_{suffix}": c_fda + c_parallel,
             f"c_fda_{suffix}": c_fda, f"k_{suffix}": fda.k_pi,
             f"m_{suffix}": fda.plunger_effective_mass - fda.inerter_constant,

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field, replace
 
 from ..constants import KMH
 from ..errors import ParameterError
+from ..fda import FDAParams
 from ..parameters import YAW_FDA_PRESETS, ModelParams
 from ..runner import Runner
 from ..simulate import software_versions
@@ -31,6 +32,7 @@ from ..stats import mean_ci95
 from ..vehicle import FdaElement, describe
 from .base import Result
 from .nonlinear_stability import NonlinearConfig, run_down
+from .running_safety import on_real_profiles
 from .stability import stability_parameters
 
 #: name -> (lateral.yaw_damper, yaw FDA preset or None)
@@ -106,18 +108,12 @@ class YawStudyConfig:
     def design_params(self, name: str, base: ModelParams | None = None) -> ModelParams:
         """``base`` (default the study's) with design ``name``, the car in 3-D."""
         yd, preset = DESIGNS[name]
-        p = base or self.params
-        lt = p.lateral.replace(model="3d", yaw_damper=yd)
-        p = p.replace(lateral=lt, fda=None)
-        return p.replace(yaw_fda=YAW_FDA_PRESETS[preset]) if preset else p
+        return with_yaw_damper(base or self.params, yd, YAW_FDA_PRESETS[preset] if preset else None)
 
     def overrides(self, name: str) -> dict:
         """The design as tables for ``NonlinearConfig``."""
         yd, preset = DESIGNS[name]
-        d = {"lateral": {"yaw_damper": yd}}
-        if preset:
-            d["yaw_fda"] = YAW_FDA_PRESETS[preset].to_dict()
-        return d
+        return yaw_tables(yd, YAW_FDA_PRESETS[preset] if preset else None)
 
     def run_specs(self, name: str) -> list[RunSpec]:
         cases = list(self.ride_cases) + ([self.curve_case] if self.curve_case else [])
@@ -126,14 +122,25 @@ class YawStudyConfig:
             _, lay, v, dur = case
             n = self.seeds if case is not self.curve_case else 1
             for k in range(n):
-                p = ModelParams.from_dict(
-                    {"run": {"speed": v / KMH, "seed": self.params.run.seed + k, "duration": dur},
-                     "track": {"layout": lay},
-                     "wheelrail": {"profile": "s1002-60e1", "creep": "polach",
-                                   "friction": self.friction}},
-                    self.design_params(name))
+                p = on_real_profiles(self.design_params(name), lay, v, self.params.run.seed + k,
+                                     dur, self.friction)
                 out.append(RunSpec(p, "baseline", "native" if p.has_fda else "none"))
         return out
+
+
+def with_yaw_damper(p: ModelParams, yaw_damper: str, fda: FDAParams | None) -> ModelParams:
+    """``p`` as the car in 3-D (no secondary FDA) with ``yaw_damper`` and, for the FDA
+    layouts, the yaw FDA ``fda``."""
+    p = p.replace(lateral=p.lateral.replace(model="3d", yaw_damper=yaw_damper), fda=None)
+    return p if fda is None else p.replace(yaw_fda=fda)
+
+
+def yaw_tables(yaw_damper: str, fda: FDAParams | None) -> dict:
+    """The same as TOML tables (for ``NonlinearConfig.overrides``)."""
+    d = {"lateral": {"yaw_damper": yaw_damper}}
+    if fda is not None:
+        d["yaw_fda"] = fda.to_dict()
+    return d
 
 
 def _onset(veh):

@@ -35,7 +35,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import scipy.linalg
 from pymoo.core.problem import ElementwiseProblem
 
 from .. import linear as L
@@ -47,13 +46,15 @@ from ..paramtools import read_toml
 from ..runner import Runner
 from ..simulate import software_versions
 from ..spec import RunSpec, code_version, file_digest
-from ..stability import MAX_OMEGA, state_matrix
+from ..stability import max_real_part
 from ..stats import mean_ci95
 from ..track.psd import erri_psd
 from ..vehicle import describe
 from .base import Result
 from .nonlinear_stability import NonlinearConfig, run_down
 from .optimization import search, spread
+from .running_safety import on_real_profiles
+from .yaw_fda import with_yaw_damper, yaw_tables
 
 #: the design variables and their default ranges
 DEFAULT_BOUNDS = {"alpha": (10.0, 2000.0), "R": (0.03, 0.075), "stroke": (0.2, 0.73),
@@ -165,22 +166,17 @@ def design_fda(x: dict) -> FDAParams:
                         k_pi=x["k_pi"] * n, m_pi=x["m_pi"] * n, rho=base.rho * n)
 
 
+def _layout(fda: FDAParams | None) -> str:
+    """The yaw damper of a design: the FDA in the damper's place, or the conventional car."""
+    return "conventional" if fda is None else "fda"
+
+
 def design_params(cfg: YawOptConfig, fda: FDAParams | None, conicity: float,
                   amplitude: float | None = None) -> ModelParams:
     """The car in 3-D with ``fda`` in the yaw damper's place (None: the conventional car)."""
-    p = cfg.params.replace(fda=None)
-    lt = p.lateral.replace(model="3d", yaw_damper="conventional" if fda is None else "fda")
-    if amplitude is not None:
-        lt = lt.replace(fda_linear_amplitude=amplitude)
-    p = p.replace(lateral=lt, wheelrail=p.wheelrail.replace(conicity=conicity))
-    return p if fda is None else p.replace(yaw_fda=fda)
-
-
-def max_real(veh, speed: float) -> float:
-    """The largest real part of the eigenvalues below 60 Hz at ``speed`` [m/s]."""
-    lam = scipy.linalg.eigvals(state_matrix(L.assemble(veh, speed=speed)))
-    keep = (lam.imag >= -1e-9) & (np.abs(lam.imag) < MAX_OMEGA)
-    return float(lam[keep].real.max())
+    p = with_yaw_damper(cfg.params, _layout(fda), fda)
+    lt = p.lateral if amplitude is None else p.lateral.replace(fda_linear_amplitude=amplitude)
+    return p.replace(lateral=lt, wheelrail=p.wheelrail.replace(conicity=conicity))
 
 
 def critical_speed_kmh(veh, grid=SPEED_GRID_KMH, iters: int = 6) -> float:
@@ -188,13 +184,13 @@ def critical_speed_kmh(veh, grid=SPEED_GRID_KMH, iters: int = 6) -> float:
     [km/h]; the grid's top when stable on it, its bottom when unstable there."""
     prev = None
     for v in grid:
-        if max_real(veh, v / KMH) >= 0:
+        if max_real_part(veh, v / KMH) >= 0:
             if prev is None:
                 return float(grid[0])
             lo, hi = prev, v
             for _ in range(iters):
                 mid = 0.5 * (lo + hi)
-                lo, hi = (lo, mid) if max_real(veh, mid / KMH) >= 0 else (mid, hi)
+                lo, hi = (lo, mid) if max_real_part(veh, mid / KMH) >= 0 else (mid, hi)
             return float(0.5 * (lo + hi))
         prev = v
     return float(grid[-1])
@@ -294,20 +290,10 @@ def _verify_specs(cfg: YawOptConfig, fda: FDAParams | None) -> list[tuple]:
     out = []
     for v in (400.0, 440.0):
         for k in range(cfg.verify_seeds):
-            p = ModelParams.from_dict(
-                {"run": {"speed": v / KMH, "seed": cfg.params.run.seed + k,
-                         "duration": cfg.verify_duration_s},
-                 "track": {"layout": "test-track-3"},
-                 "wheelrail": {"profile": "s1002-60e1", "creep": "polach"}},
-                design_params(cfg, fda, 0.2))
+            p = on_real_profiles(design_params(cfg, fda, 0.2), "test-track-3", v,
+                                 cfg.params.run.seed + k, cfg.verify_duration_s)
             out.append((v, RunSpec(p, "baseline", "native" if p.has_fda else "none")))
     return out
-
-
-def _overrides(fda: FDAParams | None) -> dict:
-    if fda is None:
-        return {"lateral": {"yaw_damper": "conventional"}}
-    return {"lateral": {"yaw_damper": "fda"}, "yaw_fda": fda.to_dict()}
 
 
 def compute(cfg: YawOptConfig, runner: Runner, checkpoint: Path | None = None,
@@ -344,7 +330,7 @@ def compute(cfg: YawOptConfig, runner: Runner, checkpoint: Path | None = None,
             lin = critical_speed_kmh(describe(design_params(cfg, fda, lam, cfg.robust_amplitude)))
             nc = NonlinearConfig(profile="conical", creep="polach", conicity=lam,
                                  v_start_kmh=600.0, v_end_kmh=100.0, decel_kmh_s=cfg.decel_kmh_s,
-                                 overrides=_overrides(fda))
+                                 overrides=yaw_tables(_layout(fda), fda))
             rd = run_down(nc)["critical_speed_kmh"]
             td = 600.0 if rd is None else rd       # None: no limit cycle from the top down
             crit.append({"conicity": lam, "linear": lin, "time_domain": rd,

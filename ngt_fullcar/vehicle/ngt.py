@@ -300,7 +300,7 @@ def _path_fda(group: str, tag: str, car: str, bogie: str, fda, lt, axis) -> FdaE
     (the damper's rubber joints) to the bogie frame, along ``axis``; the linear model takes
     its quadratic loss as 8/(3 pi) C_q omega X at lateral.fda_linear_amplitude and
     fda_linear_frequency."""
-    c_lin = float(fda.equivalent_damping(lt.fda_linear_omega, lt.fda_linear_amplitude))
+    c_lin = lt.fda_linear_damping(fda)
     prefix = "yfda" if group == "yaw" else "lfda"
     return FdaElement(f"{prefix}_{tag}", f"{group}_{tag}", car, bogie, fda, axis, group, c_lin)
 
