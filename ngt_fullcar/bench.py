@@ -238,7 +238,17 @@ def _summary(recs: list[dict]) -> dict:
 
 
 def time_table52(quick: bool, jobs: int = 2, log=print) -> dict:
-    """Wall time of ``ngt-fullcar table52`` (full: 65 runs of 100 s; quick) on ``jobs`` workers."""
+    """Wall time of ``ngt-fullcar table52`` (full: 65 runs of 100 s; quick) on ``jobs`` workers.
+
+    Parameters
+    ----------
+    quick : bool
+        Time ``table52 --quick`` instead of the full table.
+    jobs : int
+        Worker processes of the run (``--jobs``).
+    log : callable
+        Called with each progress line.
+    """
     with tempfile.TemporaryDirectory(prefix="ngt_bench_t52_") as tmp:
         cmd = [sys.executable, "-m", "ngt_fullcar", "table52", "--jobs", str(jobs),
                "--cache", str(Path(tmp) / "cache"), "--out", str(Path(tmp) / "out"), "--no-report"]
@@ -273,7 +283,27 @@ def time_help(repeat: int = 3, log=print) -> dict:
 def run_bench(duration: float = 100.0, repeat: int = 1, setups=DEFAULT_SETUPS,
               safe: bool = False, fmu_path=None, table52: bool = False,
               table52_quick: bool = False, log=print) -> dict:
-    """Run the benchmark; returns the record written to ``results/bench.json``."""
+    """Run the benchmark; returns the record written to ``results/bench.json``.
+
+    Parameters
+    ----------
+    duration : float
+        Simulated time per run [s].
+    repeat : int
+        Runs per setup, each in a fresh process; the median is reported.
+    setups : sequence of str
+        The setups to time, each one of ``SETUPS``.
+    safe : bool
+        Use the safe Exudyn module in the workers instead of the fast one.
+    fmu_path : str or Path, optional
+        The FDA FMU of the ``fmu`` setup; None: ours (``fmu_build.fmu_path()``).
+    table52 : bool
+        Also time the whole Table 5.2 (``time_table52``).
+    table52_quick : bool
+        Also time ``ngt-fullcar table52 --quick``.
+    log : callable
+        Called with each progress line.
+    """
     t_start = time.perf_counter()
     for s in setups:
         check_choice("setup", s, SETUPS)

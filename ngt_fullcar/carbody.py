@@ -83,6 +83,17 @@ def stations(L: float, required, max_element: float, merge: float = 0.02) -> np.
 
     Required points closer than ``merge`` [m] to another are merged (the later one
     snaps to the earlier); the gaps are split evenly to at most ``max_element``.
+
+    Parameters
+    ----------
+    L : float
+        The car body's length [m].
+    required : iterable of float
+        Positions x [m] that must be stations (only their distance from the centre counts).
+    max_element : float
+        The longest element between two stations [m].
+    merge : float
+        Required points closer than this to the previous one are merged [m].
     """
     half = L / 2
     req = sorted({round(abs(float(x)), 9) for x in required} | {0.0, half})
@@ -305,6 +316,15 @@ def carbody_fe(cb: CarbodyParams, v: VehicleParams, extra_points=()) -> CarbodyF
     The eigen analysis takes ~0.1 s and the optimization asks for the same car bodies
     hundreds of times, so the last few are kept (parameters are frozen, hence hashable);
     each call returns its own copy, which the caller may change.
+
+    Parameters
+    ----------
+    cb : CarbodyParams
+        The car body's stiffness, modes and discretization.
+    v : VehicleParams
+        The vehicle: car-body length, mass, inertias and bogie positions.
+    extra_points : iterable of float
+        Further station positions x [m] along the car.
     """
     return copy.deepcopy(_carbody_fe(cb, v, tuple(float(x) for x in extra_points)))
 

@@ -14,7 +14,7 @@ import importlib
 import signal
 import sys
 
-from .errors import UserError
+from .errors import UserError, shorten
 
 #: the commands in the order of --help: name, module of ngt_fullcar.commands, one line.
 #: A command's module (and what it imports: Exudyn, scipy, matplotlib) is loaded only
@@ -108,11 +108,35 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except UserError as exc:
         msg = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
-        print(f"ngt-fullcar: error: {msg}", file=sys.stderr)
+        _say(f"ngt-fullcar: error: {msg}")
         return 2
     except KeyboardInterrupt:
-        print("ngt-fullcar: interrupted", file=sys.stderr)
+        _say("ngt-fullcar: interrupted")
         return 130
+    # the last resort: what no check foresaw is still one line and exit 2
+    except MemoryError:
+        _say("ngt-fullcar: error: out of memory: shorten the run or lower its sizes "
+             "(see the limits in docs/reliability.md)")
+        return 2
+    except RecursionError:
+        _say("ngt-fullcar: error: an input nests too deeply (more than a few levels)")
+        return 2
+    except OSError as exc:
+        where = f": {shorten(exc.filename)}" if exc.filename else ""
+        _say(f"ngt-fullcar: error: {exc.strerror or type(exc).__name__}{where}")
+        return 2
+
+
+def _say(line: str) -> None:
+    """Print ``line`` on stderr on a line of its own: a progress bar still open is closed
+    first (it would otherwise share the line)."""
+    tq = sys.modules.get("tqdm.std")
+    for bar in list(getattr(getattr(tq, "tqdm", None), "_instances", ()) or ()):
+        try:
+            bar.close()
+        except Exception:  # noqa: BLE001 - a bar that cannot close must not hide the error
+            pass
+    print(line, file=sys.stderr)
 
 
 if __name__ == "__main__":  # pragma: no cover

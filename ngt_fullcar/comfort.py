@@ -201,6 +201,15 @@ def rms(x) -> float:
 def running_rms(x, fs: float, window_s: float = BLOCK_S) -> tuple[np.ndarray, np.ndarray]:
     """Sliding rms over the ``window_s`` [s] that end at each sample.
 
+    Parameters
+    ----------
+    x : array_like
+        The signal, 1-D (e.g. a weighted acceleration [m/s^2]).
+    fs : float
+        Sampling rate [Hz].
+    window_s : float
+        Window length [s], between 1/fs and the record length.
+
     Returns
     -------
     t, r : numpy.ndarray
@@ -220,7 +229,18 @@ def running_rms(x, fs: float, window_s: float = BLOCK_S) -> tuple[np.ndarray, np
 
 
 def block_rms(x, fs: float, block_s: float = BLOCK_S) -> np.ndarray:
-    """rms of consecutive, non-overlapping blocks of ``block_s`` [s] (an incomplete last block is dropped)."""
+    """rms of consecutive, non-overlapping blocks of ``block_s`` [s] (an incomplete last
+    block is dropped).
+
+    Parameters
+    ----------
+    x : array_like
+        The signal, 1-D (e.g. a weighted acceleration [m/s^2]).
+    fs : float
+        Sampling rate [Hz].
+    block_s : float
+        Block length [s]; the record must hold at least one block.
+    """
     x = np.asarray(x, dtype=float)
     w = int(round(block_s * fs))
     nb = x.size // w
@@ -260,6 +280,17 @@ def running_wz(a, fs: float, window_s: float = BLOCK_S, direction: str = "vertic
 
     Returns (t, wz): window end times [s] and Wz, one per sample once the first
     window (default 5 s) is full.
+
+    Parameters
+    ----------
+    a : array_like
+        Floor acceleration [m/s^2] (vertical or lateral), >= 5 s.
+    fs : float
+        Sampling rate [Hz], >= 160.
+    window_s : float
+        Window length [s].
+    direction : {'vertical', 'lateral'}
+        B_v or B_l = 1.25 B_v.
     """
     aw = weighted(a, fs, _sperling_weighting(direction))
     t, r = running_rms(aw, fs, window_s)
@@ -280,6 +311,17 @@ def wz_spectral(a, fs: float, direction: str = "vertical",
     (100 B a_i)^3: for broadband signals the result depends on the line spacing
     1/T (for a fixed PSD, a_i ~ T^-1/2, so Wz ~ T^(-1/20) once many lines count)
     and is therefore only comparable between records of equal length.
+
+    Parameters
+    ----------
+    a : array_like
+        Floor acceleration [m/s^2] (vertical or lateral), >= 5 s.
+    fs : float
+        Sampling rate [Hz], >= 160.
+    direction : {'vertical', 'lateral'}
+        B_v or B_l = 1.25 B_v.
+    band_hz : tuple of float
+        The (lowest, highest) frequency of the spectral lines summed [Hz].
     """
     check_choice("direction", direction, DIRECTIONS)
     x = _check_signal(a, fs)
@@ -300,6 +342,17 @@ def p95(a, fs: float, weighting: str, block_s: float = BLOCK_S) -> float:
 
     The percentile interpolates linearly between order statistics (numpy default).
     EN 12299 asks for 5 min records (60 blocks); shorter records give fewer blocks.
+
+    Parameters
+    ----------
+    a : array_like
+        Acceleration [m/s^2], 1-D, >= 5 s.
+    fs : float
+        Sampling rate [Hz], >= 160.
+    weighting : str
+        One of ``WEIGHTINGS``.
+    block_s : float
+        Block length of the rms values [s].
     """
     return float(np.percentile(block_rms(weighted(a, fs, weighting), fs, block_s), 95))
 
@@ -312,6 +365,17 @@ def en12299_nmv(ax, ay, az, fs: float, block_s: float = BLOCK_S) -> float:
     a_P95 the 95th percentile of the 5 s rms of the weighted floor accelerations
     [m/s^2]. Any of ``ax``, ``ay`` may be None (taken as zero). Scale: < 1.5 very
     comfortable, 1.5-2.5 comfortable, 2.5-3.5 medium, 3.5-4.5 uncomfortable.
+
+    Parameters
+    ----------
+    ax, ay : array_like or None
+        Longitudinal and lateral floor accelerations [m/s^2] (Wd-weighted); None: zero.
+    az : array_like
+        Vertical floor acceleration [m/s^2] (Wb-weighted); required.
+    fs : float
+        Sampling rate [Hz], >= 160.
+    block_s : float
+        Block length of the rms values [s].
     """
     if az is None:
         raise ParameterError("az is required for N_MV")
@@ -324,7 +388,17 @@ def en12299_nmv(ax, ay, az, fs: float, block_s: float = BLOCK_S) -> float:
 
 def en12299_nmv_vertical(az, fs: float, block_s: float = BLOCK_S) -> float:
     """Vertical-only mean comfort: N_MV with the longitudinal and lateral terms zero,
-    N_MV,z = 6 a_ZP95^Wb (``az`` floor vertical acceleration [m/s^2])."""
+    N_MV,z = 6 a_ZP95^Wb (``az`` floor vertical acceleration [m/s^2]).
+
+    Parameters
+    ----------
+    az : array_like
+        Vertical floor acceleration [m/s^2].
+    fs : float
+        Sampling rate [Hz], >= 160.
+    block_s : float
+        Block length of the rms values [s].
+    """
     return en12299_nmv(None, None, az, fs, block_s)
 
 
@@ -334,6 +408,17 @@ def continuous_comfort(a, fs: float, axis: str = "z", window_s: float = BLOCK_S
     over the 5 s before t (Wb for ``axis='z'``, Wd for 'x' and 'y').
 
     Returns (t, cc), one value per sample once the first window is full.
+
+    Parameters
+    ----------
+    a : array_like
+        Floor acceleration [m/s^2] along ``axis``, >= 5 s.
+    fs : float
+        Sampling rate [Hz], >= 160.
+    axis : {'x', 'y', 'z'}
+        The direction of ``a`` (Wb for 'z', Wd for 'x' and 'y').
+    window_s : float
+        Window length [s].
     """
     check_choice("axis", axis, ("x", "y", "z"))
     return running_rms(weighted(a, fs, "wb" if axis == "z" else "wd"), fs, window_s)
@@ -352,6 +437,15 @@ def comfort_summary(a, fs: float, direction: str = "vertical") -> dict:
     direction: ``en12299_weighting`` ('wb' vertical, 'wd' lateral),
     ``a_iso_w_rms_m_s2``, ``a_p95_m_s2``, ``n_mv_1axis`` (6 a_P95: N_MV with the
     other axes zero), ``cc_max_m_s2`` and ``cc_mean_m_s2``.
+
+    Parameters
+    ----------
+    a : array_like
+        Floor acceleration [m/s^2], 1-D, >= 5 s.
+    fs : float
+        Sampling rate [Hz], >= 160.
+    direction : {'vertical', 'lateral'}
+        The direction of ``a``: it chooses the Sperling and the EN 12299 weighting.
     """
     check_choice("direction", direction, DIRECTIONS)
     x = _check_signal(a, fs)

@@ -79,7 +79,15 @@ def polach(xi_x, xi_y, a, b, Q, mu, G, nu=0.25, phi=0.0, m=math, eps0=1e-12):
 
 def polach_scaled(xi_x, xi_y, phi, a, b, Q, mu, G, c11, c22, c23, m=math, eps0=1e-12):
     """``polach`` with Kalker's coefficients given (a table of them over the contact
-    position, as the time-domain element has); the same arguments otherwise."""
+    position, as the time-domain element has); the same arguments otherwise.
+
+    Parameters
+    ----------
+    xi_x, xi_y, phi, a, b, Q, mu, G, m, eps0
+        As ``polach``.
+    c11, c22, c23 : float
+        Kalker's coefficients C11, C22 and C23 [-] of the contact's a / b.
+    """
     yeq = xi_y + (c23 * math.sqrt(a * b) / c22) * phi
     # Kalker's linear forces (per unit of G a b) and their magnitude
     lx, ly = c11 * xi_x, c22 * yeq

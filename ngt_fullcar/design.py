@@ -84,6 +84,15 @@ def two_peaks(mag, omega_band, n: int = 600):
     """The two highest maxima (sorted by frequency) and the lowest minimum between them.
 
     Returns (peaks, valley); peaks has fewer than two entries if they merged.
+
+    Parameters
+    ----------
+    mag : callable
+        omega [rad/s] (array) -> |H| (array).
+    omega_band : tuple of float
+        (w_lo, w_hi) [rad/s], the band searched.
+    n : int
+        Points of the logarithmic search grid (see ``find_extrema``).
     """
     maxima, minima = find_extrema(mag, omega_band, n)
     if len(maxima) < 2:
@@ -105,9 +114,18 @@ def tune_equal_peaks(mag_k: Callable[[float, np.ndarray], np.ndarray],
 
     Parameters
     ----------
-    mag_k : callable (k, omega array [rad/s]) -> |H| array
-    k_bounds : (k_lo, k_hi), search range of the tuned stiffness [N/m]
-    omega_band : (w_lo, w_hi) [rad/s] holding the two peaks (and no other mode)
+    mag_k : callable
+        (k, omega array [rad/s]) -> |H| array.
+    k_bounds : tuple of float
+        (k_lo, k_hi), search range of the tuned stiffness [N/m].
+    omega_band : tuple of float
+        (w_lo, w_hi) [rad/s] holding the two peaks (and no other mode).
+    n_scan : int
+        Points of the logarithmic scan of k (per refinement level).
+    n_grid : int
+        Points of the logarithmic frequency grid of the peak search.
+    rtol : float
+        Relative tolerance of Brent's method (on log k).
 
     Returns
     -------
@@ -187,7 +205,17 @@ def quarter_car_system(car: linear.RailQuarterCar, fda: FDAParams | None,
 
 
 def carbody_magnitude(sysm: linear.LinearSystem, omega, kind: str = "displacement"):
-    """|H| from the rail input to the car body z_c (m/m, or m/s^2 per m)."""
+    """|H| from the rail input to the car body z_c (m/m, or m/s^2 per m).
+
+    Parameters
+    ----------
+    sysm : LinearSystem
+        The quarter car (e.g. from ``quarter_car_system``).
+    omega : array_like
+        Angular frequencies [rad/s].
+    kind : str
+        "displacement", "velocity" or "acceleration" (see ``linear.output_response``).
+    """
     return np.abs(linear.output_response(sysm, omega, "z_c", kind)[:, 0])
 
 
@@ -301,10 +329,21 @@ def design_fda(car: linear.RailQuarterCar, fda: FDAParams, amplitude: float | Ca
     Parameters
     ----------
     car : RailQuarterCar
-    fda : FDAParams, the geometry (R, stroke, beta, rho, m_pi); alpha is varied
-    amplitude : X [m], or a callable FDAParams -> X (e.g. a quasi-linear estimate
-        or a nonlinear run per alpha)
-    alphas : the area ratios to try, increasing
+        The quarter car.
+    fda : FDAParams
+        The geometry (R, stroke, beta, rho, m_pi); alpha is varied.
+    amplitude : float or callable
+        X [m], or a callable FDAParams -> X (e.g. a quasi-linear estimate
+        or a nonlinear run per alpha).
+    alphas : sequence of float
+        The area ratios to try, increasing.
+    valley_ratio : float
+        Least valley/peak height of an accepted design [-].
+    target_peak_ratio : float or None
+        Highest accepted peak as a fraction of the conventional car's peak [-];
+        None: no limit.
+    **tune_kwargs
+        Passed on to ``tune_k_pi`` (track, k_contact, kind, f_band, k_bounds).
     """
     steps = []
     chosen = None
@@ -336,8 +375,22 @@ def random_amplitude(car: linear.RailQuarterCar, fda: FDAParams, psd: Callable,
 
     Parameters
     ----------
-    psd : callable Omega [rad/m] -> one-sided S [m^2/(rad/m)]
-    speed : [m/s]; lambda_min, lambda_max : band [m]
+    car : RailQuarterCar
+        The quarter car.
+    fda : FDAParams
+        The FDA (its k_pi and alpha as given).
+    psd : callable
+        Omega [rad/m] -> one-sided S [m^2/(rad/m)].
+    speed : float
+        [m/s].
+    lambda_min, lambda_max : float
+        The wavelength band [m].
+    peak_factor : float
+        X / sigma_rel [-].
+    track, k_contact
+        See ``quarter_car_system``.
+    n : int
+        Grid points of the rms integral (``linear.rms_from_psd``).
     """
     def sigma(X):
         s = quarter_car_system(car, fda, X, track, k_contact)
@@ -358,6 +411,29 @@ def sweep_k_pi_linear(car: linear.RailQuarterCar, fda: FDAParams, amplitude: flo
     Returns {"k_pi": array, "rms": array, "rms_conventional": float} with the
     frequency-domain rms of the car-body output ``kind`` (m/s^2 or m) for the
     spatial PSD at ``speed`` in the band [lambda_min, lambda_max].
+
+    Parameters
+    ----------
+    car : RailQuarterCar
+        The quarter car.
+    fda : FDAParams
+        The FDA; its k_pi is replaced by each of ``k_values``.
+    amplitude : float
+        X of z_pi - z_c [m] for c_fda(w) = 8/(3 pi) C_q w X.
+    k_values : array_like
+        The plunger springs k_pi [N/m] to evaluate.
+    psd : callable
+        Omega [rad/m] -> one-sided S [m^2/(rad/m)].
+    speed : float
+        [m/s].
+    lambda_min, lambda_max : float
+        The wavelength band [m].
+    kind : str
+        Car-body output: "acceleration" (m/s^2) or "displacement" (m).
+    track, k_contact
+        See ``quarter_car_system``.
+    n : int
+        Grid points of the rms integral (``linear.rms_from_psd``).
     """
     def rms(s):
         h = lambda w: linear.output_response(s, w, "z_c", kind)[:, 0]  # noqa: E731

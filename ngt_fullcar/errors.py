@@ -31,3 +31,10 @@ class OutputError(UserError, OSError):
 
 class RunFailed(UserError):
     """A run of a study failed (twice, if it was retried); the other runs are kept."""
+
+
+def shorten(text, n: int = 120) -> str:
+    """``text`` (a path, a name) as a string of at most ``n`` characters, cut in the
+    middle, for one-line messages."""
+    s = str(text)
+    return s if len(s) <= n else s[: n // 2 - 2] + "..." + s[-(n // 2 - 1):]

@@ -43,6 +43,11 @@ from .paramtools import Params, check_choice, check_nonnegative, check_positive
 SIGN_MODES = ("exact", "atan")
 #: the FDA variants: the study's device, with an orifice, with a controlled cross-section
 VARIANTS = ("passive", "orifice", "active")
+#: the largest area ratio accepted [-]; [A] 1e5: a 1 mm channel under a 0.3 m plunger,
+#: far beyond any design (Table 5.1 up to 200, the yaw FDA about 2000); above it the
+#: fluid's inertance (alpha^2 m_F) overflows long before it means anything
+ALPHA_MAX = 1e5
+
 #: controllers of the active variant (docs/model/fda_variants.md): alpha fixed, on-off
 #: skyhook, stroke-adaptive, or alpha commanded from outside (the FMU's alpha_cmd_in)
 CONTROLLERS = ("passive", "skyhook", "adaptive", "external")
@@ -103,9 +108,9 @@ class FDAParams(Params):
 
     def validate(self) -> None:
         a = self.alpha
-        if not (isinstance(a, (int, float)) and math.isfinite(a) and a > 1):
-            raise ParameterError(f"alpha = {a!r} is not allowed: must be a finite number > 1 "
-                                 "(area ratio A/a of wide to narrow section)")
+        if not (isinstance(a, (int, float)) and math.isfinite(a) and 1 < a <= ALPHA_MAX):
+            raise ParameterError(f"alpha = {a!r} is not allowed: must be a number in (1, "
+                                 f"{ALPHA_MAX:g}] (area ratio A/a of wide to narrow section)")
         for name in ("R", "stroke", "beta", "rho", "k_pi", "atf", "actuator_hz", "alpha_rate",
                      "adaptive_tau", "adaptive_x0"):
             check_positive(name, getattr(self, name))
@@ -117,9 +122,10 @@ class FDAParams(Params):
             raise ParameterError(f"adaptive_gain = {self.adaptive_gain!r} is not allowed: "
                                  "must be in [-4, 4]")
         if not (math.isfinite(self.alpha_min) and 1 < self.alpha_min <= self.alpha_max
-                and math.isfinite(self.alpha_max)):
+                <= ALPHA_MAX):
             raise ParameterError(f"alpha_min = {self.alpha_min!r}, alpha_max = {self.alpha_max!r} "
-                                 "are not allowed: must be 1 < alpha_min <= alpha_max")
+                                 f"are not allowed: must be 1 < alpha_min <= alpha_max <= "
+                                 f"{ALPHA_MAX:g}")
         if self.variant == "active" and not (self.alpha_min <= a <= self.alpha_max):
             raise ParameterError(f"alpha = {a!r} is not allowed for the active variant: must be in "
                                  f"[alpha_min, alpha_max] = [{self.alpha_min}, {self.alpha_max}]")
@@ -393,7 +399,17 @@ Motion = Callable[[float], tuple[float, float, float, float, float]]
 
 
 def damping_force_at(fda: FDAParams, v_rel, alpha=None):
-    """F_d = C_q(alpha) v|v| [N]; ``alpha=None``: the FDA's own C_q (any variant)."""
+    """F_d = C_q(alpha) v|v| [N]; ``alpha=None``: the FDA's own C_q (any variant).
+
+    Parameters
+    ----------
+    fda : FDAParams
+        The FDA.
+    v_rel : float or array
+        Plunger velocity relative to the car-side point, z_pi' - z_c' [m/s].
+    alpha : float or array, optional
+        Area ratio of the active variant's channel (no orifice); None: ``fda.C_q``.
+    """
     v_rel = np.asarray(v_rel, dtype=float)
     cq = fda.C_q if alpha is None else fda.C_q_of(alpha)
     return cq * v_rel * v_rel * fda.sign_factor(v_rel)
@@ -406,6 +422,22 @@ def plunger_acceleration(fda: FDAParams, z_pi, v_pi, z_c, v_c, a_c, z_b, alpha=N
     (m_pi + M22) z_pi'' = -M21 z_c'' - F_d(v_pi - v_c) - k_pi (z_pi - z_b), and with a
     moving cross-section (``alpha``, ``alpha_dot`` given) the term -(dM_f/dt z')_pi =
     -alpha' rho A l v_rel on the right.
+
+    Parameters
+    ----------
+    fda : FDAParams
+        The FDA.
+    z_pi, v_pi : float or array
+        Plunger position [m] and velocity [m/s].
+    z_c, v_c, a_c : float or array
+        Car-side point's position [m] (the equation does not use it), velocity [m/s]
+        and acceleration [m/s^2].
+    z_b : float or array
+        Bogie-side point's position [m].
+    alpha : float or array, optional
+        Area ratio of the moving cross-section; None: the FDA's fixed one.
+    alpha_dot : float or array
+        Its rate d(alpha)/dt [1/s] (with ``alpha`` given).
     """
     if alpha is None:
         m = fda.M_total
@@ -423,6 +455,21 @@ def outputs(fda: FDAParams, z_pi, v_pi, z_c, v_c, a_c, z_b, alpha=None, alpha_do
     """Forces and internal quantities for the state (z_pi, v_pi) and the inputs.
 
     ``alpha``/``alpha_dot``: the cross-section of the active variant (None: fixed).
+
+    Parameters
+    ----------
+    fda : FDAParams
+        The FDA.
+    z_pi, v_pi : float or array
+        Plunger position [m] and velocity [m/s].
+    z_c, v_c, a_c : float or array
+        Car-side point's position [m], velocity [m/s] and acceleration [m/s^2].
+    z_b : float or array
+        Bogie-side point's position [m].
+    alpha : float or array, optional
+        Area ratio of the moving cross-section; None: the FDA's fixed one.
+    alpha_dot : float or array
+        Its rate d(alpha)/dt [1/s] (with ``alpha`` given).
 
     Returns
     -------
@@ -454,6 +501,15 @@ def actuator_power(fda: FDAParams, alpha, alpha_dot, v_c, v_pi):
     """P_act = -1/2 alpha' z'^T (dM_f/dalpha) z' [W], the power the wedge puts into the fluid.
 
     = -1/2 alpha' rho A l (v_rel^2 - v_c^2 / alpha^2).
+
+    Parameters
+    ----------
+    fda : FDAParams
+        The FDA.
+    alpha, alpha_dot : float or array
+        Area ratio of the channel [-] and its rate d(alpha)/dt [1/s].
+    v_c, v_pi : float or array
+        Velocities of the car-side point and of the plunger [m/s].
     """
     al = np.asarray(alpha, dtype=float)
     v_rel = np.asarray(v_pi, dtype=float) - v_c
@@ -489,6 +545,19 @@ def alpha_command(fda: FDAParams, state: ControllerState, v_c, v_rel, alpha_ext=
       stroke amplitude: with g > 0 the device works harder in the long-wave excitation
       (large strokes) where it helps, and backs off in the short-wave one;
     * external: ``alpha_ext`` (the FMU's alpha_cmd_in).
+
+    Parameters
+    ----------
+    fda : FDAParams
+        The FDA (its ``controller`` chooses the law).
+    state : ControllerState
+        The controllers' state (alpha and the stroke's running mean square).
+    v_c : float or array
+        Velocity of the car-side point [m/s].
+    v_rel : float or array
+        Plunger velocity relative to the car-side point, z_pi' - z_c' [m/s].
+    alpha_ext : float or array, optional
+        The commanded alpha of the "external" controller (required by it).
     """
     c = fda.controller
     n = state.alpha.shape
@@ -514,6 +583,23 @@ def controller_step(fda: FDAParams, state: ControllerState, v_c, v_rel, s_rel, h
     clip(alpha + h alpha', alpha_min, alpha_max) (alpha' recomputed from the clipped
     end value, so alpha is exactly linear over the step). Estimator: mean square +=
     (h / tau) (s_rel^2 - mean square). Returns (alpha at t, alpha', alpha_cmd).
+
+    Parameters
+    ----------
+    fda : FDAParams
+        The FDA (its controller, actuator and alpha limits).
+    state : ControllerState
+        The controllers' state at t, advanced to t + h in place.
+    v_c : float or array
+        Velocity of the car-side point [m/s].
+    v_rel : float or array
+        Plunger velocity relative to the car-side point, z_pi' - z_c' [m/s].
+    s_rel : float or array
+        Stroke z_pi - z_c [m].
+    h : float
+        The control period [s].
+    alpha_ext : float or array, optional
+        The commanded alpha of the "external" controller.
     """
     cmd = alpha_command(fda, state, v_c, v_rel, alpha_ext)
     a0 = state.alpha.copy()
@@ -543,6 +629,8 @@ def reference_response(fda: FDAParams, motion: Motion, t_eval: np.ndarray,
         Output times [s], increasing, starting at the initial time.
     z_pi0, v_pi0 : float
         Initial plunger position [m] and velocity [m/s].
+    rtol, atol : float
+        Relative and absolute tolerances of the DOP853 integration.
     alpha_ext : callable, optional
         t -> alpha_cmd for the "external" controller.
     alpha_hold : "linear" or "end"
@@ -607,7 +695,17 @@ def reference_response(fda: FDAParams, motion: Motion, t_eval: np.ndarray,
 
 
 def harmonic_motion(amp_c: float, amp_b: float, freq: float, phase_b: float = 0.0) -> Motion:
-    """Prescribed motion z_c = amp_c sin(w t), z_b = amp_b sin(w t + phase_b)."""
+    """Prescribed motion z_c = amp_c sin(w t), z_b = amp_b sin(w t + phase_b).
+
+    Parameters
+    ----------
+    amp_c, amp_b : float
+        Amplitudes of the car-side and bogie-side points [m].
+    freq : float
+        Frequency [Hz] (w = 2 pi freq).
+    phase_b : float
+        Phase of the bogie-side motion [rad].
+    """
     w = 2 * np.pi * freq
 
     def motion(t):

@@ -60,7 +60,19 @@ _DRIVE = re.compile(r"^[A-Za-z]:")
 
 
 def regular_file(path: str | Path, what: str, max_bytes: int, error=FMUError) -> Path:
-    """``ngt_fullcar.io.regular_file`` with the FMU's error class by default."""
+    """``ngt_fullcar.io.regular_file`` with the FMU's error class by default.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    what : str
+        How the message names it.
+    max_bytes : int
+        The size cap [bytes].
+    error : type
+        The UserError class to raise (default ``FMUError``).
+    """
     return _io_regular_file(path, what, max_bytes, error)
 
 

@@ -204,8 +204,18 @@ def build_fmu(out: Path | None = None, src: Path = DEFAULT_SOURCE_DIR) -> Path:
 def fmu_path(out: Path | None = None, src: Path = DEFAULT_SOURCE_DIR, rebuild: bool = False) -> Path:
     """The FDA FMU, built first if it is missing or stale (or if ``rebuild``).
 
-    ``out`` defaults to ``fda_fmu/build/FDA.fmu`` (gitignored). Safe when several
-    processes call it at once: the check and the build run under a file lock.
+    Safe when several processes call it at once: the check and the build run under a
+    file lock.
+
+    Parameters
+    ----------
+    out : Path, optional
+        Where the FMU is; default ``<src>/build/FDA.fmu``, i.e. ``fda_fmu/build/FDA.fmu``
+        (gitignored).
+    src : Path
+        The FMU's source folder (default ``fda_fmu``).
+    rebuild : bool
+        Build even if the FMU is up to date.
     """
     src = Path(src).resolve()
     out = (Path(out) if out is not None else default_fmu_path(src)).resolve()

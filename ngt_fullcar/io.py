@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import json
 import os
@@ -12,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import UserError
+from .errors import OutputError, UserError, shorten
 
 
 def _umask() -> int:
@@ -21,23 +22,71 @@ def _umask() -> int:
     return mask
 
 
+#: the longest file name most file systems take (NAME_MAX) [bytes]
+NAME_MAX = 255
+#: how much of the final name the temporary name keeps: ``.<name[:KEEP]>.<random>.tmp``
+#: stays within NAME_MAX for any valid final name
+_TMP_KEEP = 200
+
+
 def _atomic(path: Path, write) -> None:
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    tmp = None
     try:
+        if path.is_dir():
+            raise IsADirectoryError(21, "is a folder, not a file")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name[:_TMP_KEEP]}.", suffix=".tmp",
+                                   dir=path.parent)
         with os.fdopen(fd, "wb") as fh:
             write(fh)
             fh.flush()
             os.fsync(fh.fileno())
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600; give the usual mode
         os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
+    except BaseException as exc:
+        if tmp is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp)
+        if isinstance(exc, OSError) and not isinstance(exc, UserError):
+            # a full disk (ENOSPC), a read-only folder, a name too long: one line
+            raise OutputError(f"cannot write {shorten(path)}: {exc.strerror or exc}") from None
         raise
+
+
+def check_output_file(path: str | Path, what: str) -> Path:
+    """``path`` if a file can be written there, else OutputError in one line naming ``what``.
+
+    Checked before any computing: the path is not a folder, its name is within NAME_MAX,
+    and its folder exists or can be made and takes a file (a probe is written and removed).
+
+    Parameters
+    ----------
+    path : str or Path
+        The output file.
+    what : str
+        The option that gave it (``"--out"``, ``"--json"``).
+    """
+    p = Path(path)
+    if str(path) == "":
+        raise OutputError(f"{what} is empty: give a file name")
+    long = next((part for part in p.parts if len(part.encode()) > NAME_MAX), None)
+    if long is not None:
+        raise OutputError(f"{what}: the name {shorten(long, 40)!r} has {len(long.encode())} "
+                          f"bytes: must be <= {NAME_MAX}")
+    try:
+        if p.is_dir():
+            raise OutputError(f"{what} {shorten(p)!r} is a folder, not a file")
+        p.parent.mkdir(parents=True, exist_ok=True)
+        probe = p.parent / f".write_probe_{os.getpid()}"
+        probe.write_bytes(b"")
+        probe.unlink()
+    except OutputError:
+        raise
+    except OSError as exc:
+        raise OutputError(f"{what} {shorten(p)!r} cannot be written in its folder "
+                          f"({exc.strerror or type(exc).__name__})") from None
+    return p
 
 
 def atomic_write_bytes(path: Path, data: bytes) -> None:
@@ -60,11 +109,16 @@ def _json_default(o: Any):
     raise TypeError(f"not JSON serializable: {type(o)}")
 
 
+def json_bytes(obj: Any) -> bytes:
+    """``obj`` as the indented UTF-8 JSON that ``atomic_write_json`` writes."""
+    # allow_nan=False: JSON has no NaN/Infinity; a non-finite number here is a bug to report
+    return (json.dumps(obj, indent=2, sort_keys=False, default=_json_default, allow_nan=False)
+            + "\n").encode("utf-8")
+
+
 def atomic_write_json(path: Path, obj: Any) -> None:
     """Write ``obj`` as indented JSON atomically."""
-    # allow_nan=False: JSON has no NaN/Infinity; a non-finite number here is a bug to report
-    atomic_write_text(path, json.dumps(obj, indent=2, sort_keys=False, default=_json_default,
-                                       allow_nan=False) + "\n")
+    atomic_write_bytes(path, json_bytes(obj))
 
 
 #: the largest CSV record read [bytes]; 512 MB (an hour of 8 channels at 1 kHz is 0.3 GB)
@@ -74,7 +128,17 @@ MAX_JSON_BYTES = 256 << 20
 
 
 def read_json(path: str | Path, error=UserError, missing: str = "does not exist"):
-    """The JSON content of ``path``, or ``error`` (a UserError class) in one line naming it."""
+    """The JSON content of ``path``, or ``error`` (a UserError class) in one line naming it.
+
+    Parameters
+    ----------
+    path : str or Path
+        The JSON file (a regular file of at most ``MAX_JSON_BYTES``).
+    error : type
+        The UserError class to raise.
+    missing : str
+        The message's ending when the file does not exist (after the path).
+    """
     path = Path(path)
     if not path.exists() and not path.is_symlink():
         raise error(f"{path} {missing}")
@@ -102,7 +166,17 @@ def atomic_save_npz(path: Path, **arrays: np.ndarray) -> None:
 
 def read_csv_columns(path: Path, time_column: str, columns: list[str] | None):
     """Read the time column and the acceleration columns of a CSV; raise UserError naming
-    the column for a missing column, a non-number or NaN."""
+    the column for a missing column, a non-number or NaN.
+
+    Parameters
+    ----------
+    path : Path
+        The CSV file (UTF-8, a header row; at most ``MAX_CSV_BYTES``).
+    time_column : str
+        The header of the time column.
+    columns : list of str or None
+        The acceleration columns; None: every column but the time column.
+    """
     path = regular_file(path, "file", MAX_CSV_BYTES)
     try:
         with open(path, newline="", encoding="utf-8") as fh:

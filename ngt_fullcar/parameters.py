@@ -40,7 +40,7 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 
 from . import reference
-from .constants import G_ACC, KMH
+from .constants import KMH
 from .errors import ParameterError
 from .fda import FDAParams, yaw_presets
 from .paramtools import (Params, check, check_choice, check_finite, check_nonnegative,
@@ -80,11 +80,11 @@ class VehicleParams(Params):
     #: bogie-frame mass [kg]; 2 x 2694 kg from [T4.10]
     m_bogie: float = 2 * _Q["m_b"]
     #: bogie-frame roll inertia [kg m^2]; [A] frame of 5388 kg, about 2.2 m x 0.6 m
-    #: cross-section: m (2.2^2 + 0.6^2) / 12
-    i_bogie_roll: float = 2 * _Q["m_b"] * (2.2**2 + 0.6**2) / 12.0
+    #: cross-section: m (2.2^2 + 0.6^2) / 12 = 5388 x 5.2 / 12 (exact in decimals)
+    i_bogie_roll: float = 2334.8
     #: bogie-frame pitch inertia [kg m^2]; [A] frame of about 3.4 m x 0.6 m:
-    #: m (3.4^2 + 0.6^2) / 12
-    i_bogie_pitch: float = 2 * _Q["m_b"] * (3.4**2 + 0.6**2) / 12.0
+    #: m (3.4^2 + 0.6^2) / 12 = 5388 x 11.92 / 12
+    i_bogie_pitch: float = 5352.08
     #: bogie wheelbase semi-distance [m] (wheelsets at +-this from the pivot);
     #: [A] 2.5 m wheelbase, the usual value of high-speed bogies (ICE 3 SF 500)
     wheelbase_semi: float = 1.25
@@ -140,11 +140,6 @@ class VehicleParams(Params):
         a, b = self.bogie_semi_distance, self.wheelbase_semi
         return (a + b, a - b, -a + b, -a - b)
 
-    @property
-    def static_wheel_load(self) -> float:
-        """Static vertical force of one wheel on the rail [N] (symmetric car)."""
-        return self.total_mass * G_ACC / 8
-
 
 # --------------------------------------------------------------------------
 # the car in 3-D: lateral and longitudinal suspension, heights, wheel-rail contact
@@ -194,8 +189,8 @@ class LateralParams(Params):
     #: body: I_z = I_y as in [MB]); None takes it
     i_carbody_yaw: float | None = None
     #: bogie-frame yaw inertia [kg m^2]; [A] frame of 3.4 m x 2.2 m, as the roll and pitch
-    #: inertias of VehicleParams: m (3.4^2 + 2.2^2) / 12
-    i_bogie_yaw: float = 2 * _Q["m_b"] * (3.4 ** 2 + 2.2 ** 2) / 12.0
+    #: inertias of VehicleParams: m (3.4^2 + 2.2^2) / 12 = 5388 x 16.4 / 12
+    i_bogie_yaw: float = 7363.6
     #: wheelset yaw inertia [kg m^2]; [A] equal to the roll inertia of VehicleParams
     #: (0.5 m_w; [HD] 990 kg m^2 for 2200 kg, [C6] 950 for 1935 kg)
     i_wheelset_yaw: float = _Q["m_w"] * 0.5
@@ -501,11 +496,13 @@ class CarbodyParams(Params):
         check_positive("torsion_hz", self.torsion_hz)
         check(self.torsion_hz >= MIN_BENDING_HZ, "torsion_hz", self.torsion_hz,
               f">= {MIN_BENDING_HZ:g} Hz (above the car-body rigid modes, 0.6-1.5 Hz)")
-        check(isinstance(self.n_floor_points, int) and self.n_floor_points >= 2,
-              "n_floor_points", self.n_floor_points, "an integer >= 2")
+        check(isinstance(self.n_floor_points, int) and 2 <= self.n_floor_points <= 201,
+              "n_floor_points", self.n_floor_points,
+              "an integer in [2, 201] ([A] 201: a point every 13 cm of the car body)")
         check_positive("element_length", self.element_length)
-        check(self.element_length <= 2.0, "element_length", self.element_length,
-              "<= 2 m (the second bending mode needs at least 13 elements over 26 m)")
+        check(0.05 <= self.element_length <= 2.0, "element_length", self.element_length,
+              "in [0.05, 2] m (the second bending mode needs at least 13 elements over 26 m; "
+              "[A] 0.05 m: 520 elements, converged far below that)")
 
     @property
     def flexible(self) -> bool:
@@ -624,10 +621,14 @@ class TrackParams(Params):
         check(self.lambda_min < self.lambda_max, "lambda_min", self.lambda_min,
                f"< lambda_max = {self.lambda_max}")
         check_positive("dx", self.dx)
+        check(self.dx >= 1e-3, "dx", self.dx,
+              ">= 1e-3 m ([A] 1 mm: 3000 points per shortest wave of 3 m)")
         check(self.dx <= self.lambda_min / 4, "dx", self.dx,
                f"<= lambda_min/4 = {self.lambda_min / 4} (at least 4 points per shortest wave)")
         check_choice("layout", self.layout, LAYOUT_NAMES)
         check_nonnegative("start_x", self.start_x)
+        check(self.start_x <= 1e5, "start_x", self.start_x,
+              "<= 1e5 m ([A] 100 km: beyond every layout, Test Track 3 is shorter)")
 
 
 # --------------------------------------------------------------------------
@@ -693,7 +694,8 @@ class RunSettings(Params):
         check(self.speed <= MAX_SPEED_KMH / 3.6, "speed", self.speed,
               f"<= {MAX_SPEED_KMH:g} km/h = {MAX_SPEED_KMH / 3.6:.4g} m/s (the validity of the model)")
         check_positive("duration", self.duration)
-        check(self.seed >= 0, "seed", self.seed, "an integer >= 0")
+        check(0 <= self.seed < 2 ** 32, "seed", self.seed,
+              "an integer in [0, 2^32) (numpy seeds draw 32-bit words)")
         check(0 < self.eval_fraction <= 1, "eval_fraction", self.eval_fraction, "in (0, 1]")
         check(self.output_rate >= 200, "output_rate", self.output_rate, ">= 200 Hz")
 
@@ -799,8 +801,16 @@ def load_toml(path: str | Path, base: ModelParams | None = None,
               data: dict | None = None) -> ModelParams:
     """Read a TOML file of overrides onto ``base`` (default: the embedded defaults).
 
-    ``data`` passes tables already read with ``ngt_fullcar.paramtools.read_toml``.
     An ``[fda]`` table applies to ``base.fda`` (it needs an FDA in ``base``).
+
+    Parameters
+    ----------
+    path : str or Path
+        The TOML file (not read when ``data`` is given).
+    base : ModelParams, optional
+        The parameters the file overrides; default ``ModelParams()``.
+    data : dict, optional
+        Tables already read with ``ngt_fullcar.paramtools.read_toml``.
     """
     data = dict(read_toml(path) if data is None else data)
     base = base or ModelParams()

@@ -41,7 +41,19 @@ def _is_number(v: Any) -> bool:
 
 
 def check(cond: bool, name: str, value: Any, allowed: str) -> None:
-    """Raise ParameterError ``name = value is not allowed: must be allowed`` unless ``cond``."""
+    """Raise ParameterError ``name = value is not allowed: must be allowed`` unless ``cond``.
+
+    Parameters
+    ----------
+    cond : bool
+        The condition the value must meet.
+    name : str
+        The parameter's name in the message.
+    value : Any
+        Its value (shown with ``repr``).
+    allowed : str
+        What the value must be, in words.
+    """
     if not cond:
         raise ParameterError(f"{name} = {value!r} is not allowed: must be {allowed}")
 
@@ -63,31 +75,24 @@ def check_finite(name: str, value: float) -> None:
     check(_is_number(value) and math.isfinite(value), name, value, "a finite number")
 
 
-def check_range(name: str, value: float, lo: float, hi: float, *, lo_open: bool = False,
-                hi_open: bool = False, unit: str = "") -> None:
-    """Raise ParameterError unless ``lo <(=) value <(=) hi`` (a finite number)."""
-    ok = _is_number(value) and math.isfinite(value)
-    if ok:
-        ok = (value > lo if lo_open else value >= lo) and (value < hi if hi_open else value <= hi)
-    u = f" {unit}" if unit else ""
-    check(ok, name, value, f"in {'(' if lo_open else '['}{lo:g}, {hi:g}{')' if hi_open else ']'}{u}")
-
-
 def check_choice(name: str, value: str, choices: typing.Iterable[str]) -> None:
-    """Raise ParameterError unless ``value`` is one of ``choices`` (with a suggestion)."""
+    """Raise ParameterError unless ``value`` is one of ``choices`` (with a suggestion).
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name in the message.
+    value : str
+        Its value.
+    choices : iterable of str
+        The allowed values (the closest one is suggested).
+    """
     choices = list(choices)
     if value not in choices:
         hint = difflib.get_close_matches(str(value), choices, n=1)
         extra = f" (did you mean {hint[0]!r}?)" if hint else ""
         raise ParameterError(f"{name} = {value!r} is not allowed: must be one of "
                              f"{', '.join(choices)}{extra}")
-
-
-def check_int(name: str, value: Any, lo: int = 0) -> int:
-    """An integer >= ``lo`` (bools are not integers here)."""
-    check(isinstance(value, int) and not isinstance(value, bool) and value >= lo, name, value,
-          f"an integer >= {lo}")
-    return value
 
 
 # --------------------------------------------------------------------------
@@ -106,6 +111,16 @@ def _optional_inner(hint):
 
 def coerce(name: str, value: Any, hint) -> Any:
     """``value`` checked (and converted int -> float) against the type ``hint``.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name in the message (items of a tuple get ``name[i]``).
+    value : Any
+        The value, e.g. read from TOML.
+    hint : type
+        The type hint: float, int, bool, str, ``T | None`` or a tuple type; other hints
+        pass the value unchecked.
 
     Raises
     ------
@@ -185,10 +200,6 @@ class Params:
             v = getattr(self, f.name)
             out[f.name] = v.to_dict() if is_dataclass(v) else (list(v) if isinstance(v, tuple) else v)
         return out
-
-    @classmethod
-    def field_names(cls) -> list[str]:
-        return [f.name for f in fields(cls)]
 
     @classmethod
     def from_dict(cls, data: dict, base=None, where: str = ""):

@@ -10,6 +10,7 @@ seeds, shorter runs, coarser grids) and writes to ``out/results-quick`` unless
 from __future__ import annotations
 
 import json
+import os
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -77,7 +78,7 @@ def step_table52(ctx: Context) -> list[Path]:
         cfg = table52.Table52Config(params=_params(ctx, 20.0), seeds=2, command=ctx.command)
     res = table52.compute(cfg, ctx.runner)
     ctx.results["table52"] = res
-    return r_t52.write(res, ctx.out, lambda key: ctx.runner.cache.load(key, True))
+    return r_t52.write(res, ctx.out, ctx.runner.stored)
 
 
 def step_table52_flexible(ctx: Context) -> list[Path]:
@@ -85,7 +86,7 @@ def step_table52_flexible(ctx: Context) -> list[Path]:
         carbody=CarbodyParams(model="flexible"))
     cfg = table52.Table52Config(params=params, seeds=2 if ctx.quick else 10, command=ctx.command)
     res = table52.compute(cfg, ctx.runner)
-    return r_t52.write(res, ctx.out, lambda key: ctx.runner.cache.load(key, True),
+    return r_t52.write(res, ctx.out, ctx.runner.stored,
                        stem=table52.stem_for(params), title="Table 5.2 with the flexible car body")
 
 
@@ -292,6 +293,15 @@ def entry_from_files(out: Path, name: str, what: str) -> dict | None:
     folder written by runs of single steps), or an entry that names another command than
     the files do (a run stopped before it wrote the manifest): the command comes from the
     file's ``meta`` (or top-level ``command``), the wall time when the file records it.
+
+    Parameters
+    ----------
+    out : Path
+        The results folder.
+    name : str
+        The step, one of ``STEP_NAMES``; its JSON file is ``STEP_JSON[name]``.
+    what : str
+        What the step writes, for the entry's ``files``.
     """
     path = out / STEP_JSON[name]
     try:
@@ -311,7 +321,23 @@ def entry_from_files(out: Path, name: str, what: str) -> dict | None:
 
 def regenerate(out: str | Path, runner: Runner, quick: bool = False, only=None,
                command: str = "ngt-fullcar results", log=print) -> list[Path]:
-    """Run the steps (all, or ``only``) in order; write ``out/MANIFEST.md``."""
+    """Run the steps (all, or ``only``) in order; write ``out/MANIFEST.md``.
+
+    Parameters
+    ----------
+    out : str or Path
+        The results folder (created if needed).
+    runner : Runner
+        Runs the simulations (and caches them).
+    quick : bool
+        Shorten every study (fewer seeds, shorter runs, coarser grids).
+    only : iterable of str, optional
+        The steps to run, names from ``STEP_NAMES``; None or empty: all.
+    command : str
+        The command that writes the files (passed to every step, named in the manifest).
+    log : callable
+        Called with one line as each step starts.
+    """
     only = list(only) if only else list(STEP_NAMES)
     for name in only:
         if name not in STEP_NAMES:
@@ -368,7 +394,18 @@ REBUILD_KINDS = ("table52", "fda_variants", "optimization")
 
 def rebuild(result_path: str | Path, out: str | Path | None = None,
             cache: str | Path = ".ngt_cache/runs") -> tuple[list[Path], list[str]]:
-    """Re-render the study stored in ``result_path``; return (files, runs missing from cache)."""
+    """Re-render the study stored in ``result_path``; return (files, runs missing from cache).
+
+    Parameters
+    ----------
+    result_path : str or Path
+        The stored result, of a kind in ``REBUILD_KINDS``.
+    out : str or Path, optional
+        The folder to write into; None: the result's folder (its parent for an
+        ``optimization`` result).
+    cache : str or Path
+        The run cache the report's runs of a ``table52`` result are read from.
+    """
     result = Result.load(result_path)
     if result.kind not in REBUILD_KINDS:
         raise ParameterError(f"RESULT {result_path} holds a {result.kind!r} result: "
@@ -380,13 +417,10 @@ def rebuild(result_path: str | Path, out: str | Path | None = None,
         for i, r in enumerate(runs):
             check_key(r.get("key") if isinstance(r, dict) else r,
                       f"RESULT {result_path}: report_runs[{i}].key")
+    check_layout(result, result_path)
     here = Path(result_path).parent
     default = here.parent if result.kind == "optimization" else here
     out = check_writable(out or default, "--out")
-    if result.kind == "fda_variants":
-        return r_var.write(result, out), []
-    if result.kind == "optimization":
-        return r_opt.write(result, out), []
     store, missing = Cache(cache, on_corrupt="left out of the report"), []
 
     def load(key):
@@ -395,4 +429,64 @@ def rebuild(result_path: str | Path, out: str | Path | None = None,
             missing.append(key)
         return r
 
-    return r_t52.write(result, out, load), missing
+    write = {"fda_variants": lambda o: r_var.write(result, o),
+             "optimization": lambda o: r_opt.write(result, o),
+             "table52": lambda o: r_t52.write(result, o, load)}[result.kind]
+    return _staged(write, out, result_path, result.kind), missing
+
+
+#: the top-level layout of each rebuilt result: key -> JSON type (beside ``meta``)
+LAYOUTS = {"table52": {"rows": list, "stats": dict, "seeds": list, "ranking": dict,
+                       "report_runs": list},
+           "fda_variants": {"variants": dict},
+           "optimization": {"variables": list, "objectives": list, "scenarios": list,
+                            "pareto": list, "designs": list, "table51": list, "search": dict}}
+
+
+def check_layout(result: Result, where) -> None:
+    """One line naming the first key of ``result`` that lacks its layout (``LAYOUTS``).
+
+    Parameters
+    ----------
+    result : Result
+        A result read from a file.
+    where : str or Path
+        The file, for the message.
+    """
+    if not isinstance(result.meta, dict) or not isinstance(result.meta.get("command"), str):
+        raise ParameterError(f"RESULT {where}: meta is missing or has no command (not a "
+                             "result this version writes)")
+    for key, kind in LAYOUTS[result.kind].items():
+        v = result.data.get(key)
+        if not isinstance(v, kind):
+            raise ParameterError(f"RESULT {where}: {key} is missing or not a JSON "
+                                 f"{'array' if kind is list else 'object'}")
+        items = v if kind is list else list(v.values())
+        if key not in ("seeds", "variables", "objectives") and not all(isinstance(x, dict)
+                                                                       for x in items):
+            raise ParameterError(f"RESULT {where}: every entry of {key} must be a JSON object")
+    if result.kind == "table52" and not result.data["rows"]:
+        raise ParameterError(f"RESULT {where}: rows is empty")
+
+
+def _staged(write, out: Path, where, kind: str) -> list[Path]:
+    """Render into a fresh folder inside ``out``, then move the files into ``out``: a
+    result that passes ``check_layout`` but still lacks what a page needs is one line,
+    and leaves the files already in ``out`` as they were."""
+    import shutil
+    import tempfile
+    stage = Path(tempfile.mkdtemp(prefix=".rebuild-", dir=out))
+    try:
+        try:
+            files = write(stage)
+        except (KeyError, TypeError, AttributeError, IndexError, ValueError) as exc:
+            raise ParameterError(f"RESULT {where} lacks the layout of a {kind} result this "
+                                 f"version writes ({type(exc).__name__}: {exc})") from None
+        for item in sorted(stage.iterdir()):
+            dst = out / item.name
+            if dst.is_dir() and item.is_dir():
+                shutil.rmtree(dst)
+            os.replace(item, dst)
+        return [out / Path(f).relative_to(stage) for f in files]
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)

@@ -29,6 +29,9 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import errno
+import hashlib
+import io as _io
+import json
 import multiprocessing as mp
 import os
 import re
@@ -41,9 +44,11 @@ from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 from typing import Sequence
 
+import numpy as np
 from tqdm import tqdm
 
-from .errors import OutputError, ParameterError, RunFailed, SimulationError
+from .io import atomic_write_bytes, atomic_write_json, json_bytes
+from .errors import OutputError, ParameterError, RunFailed, SimulationError, shorten
 from .simulate import CorruptRun, RunResult, run
 from .spec import RunSpec
 
@@ -60,18 +65,48 @@ def default_jobs() -> int:
 
 def check_writable(folder: str | Path, what: str) -> Path:
     """Create ``folder`` if needed and prove it writable, else raise OutputError (one line)."""
+    if str(folder) == "":
+        raise OutputError(f"{what} is empty: give a folder (. for the current one)")
     folder = Path(folder)
-    if folder.exists() and not folder.is_dir():
-        raise OutputError(f"{what} {str(folder)!r} is a file, not a folder")
     try:
+        if folder.exists() and not folder.is_dir():
+            raise OutputError(f"{what} {shorten(folder)!r} is a file, not a folder")
         folder.mkdir(parents=True, exist_ok=True)
         probe = folder / f".write_probe_{os.getpid()}"
         probe.write_bytes(b"")
         probe.unlink()
+    except OutputError:
+        raise
     except OSError as exc:
-        raise OutputError(f"{what} {str(folder)!r} is not writable "
+        raise OutputError(f"{what} {shorten(folder)!r} is not writable "
                           f"({exc.strerror or type(exc).__name__})") from None
     return folder
+
+
+#: the file of a cache entry that holds the SHA-256 digests of its other files
+DIGESTS = "digests.json"
+
+
+def _sha256(path: Path) -> str | None:
+    h = hashlib.sha256()
+    try:
+        with open(path, "rb") as fh:
+            for block in iter(lambda: fh.read(1 << 20), b""):
+                h.update(block)
+    except OSError:
+        return None
+    return h.hexdigest()
+
+
+def _read_digests(entry: Path) -> dict:
+    try:
+        d = json.loads((entry / DIGESTS).read_text(encoding="utf-8"))
+    except (OSError, ValueError, RecursionError):
+        raise CorruptRun(f"{entry / DIGESTS} is missing or unreadable: the entry's files cannot "
+                         "be verified") from None
+    if not isinstance(d, dict) or not all(isinstance(v, str) for v in d.values()):
+        raise CorruptRun(f"{entry / DIGESTS} is not a table of digests")
+    return d
 
 
 #: the form of a run key (``RunSpec.key``): 16 lower-case hex digits
@@ -81,6 +116,50 @@ POOL_JOIN_S = 10.0
 #: how long a Dask scheduler may have no worker before a study gives up [s]; [A] 60 s:
 #: long enough for a worker to restart, short against a study's minutes
 DASK_STALL_S = float(os.environ.get("NGT_DASK_STALL_S", "60"))
+
+
+#: how long a study waits for a Dask scheduler to answer [s]; [A] 10 s
+DASK_CONNECT_S = 10.0
+#: the address of a Dask scheduler: scheme://host:port (the schemes of dask.distributed's
+#: comms that reach another process)
+SCHEDULER_PATTERN = re.compile(r"(tcp|tls|ws|wss)://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9.-]+):(\d{1,5})")
+
+
+def check_scheduler(address: str) -> str:
+    """``address`` if it is a Dask scheduler address (``tcp://host:8786``), else one line.
+
+    Parameters
+    ----------
+    address : str
+        The ``--scheduler`` option.
+    """
+    m = SCHEDULER_PATTERN.fullmatch(address.strip())
+    if m is None or not 1 <= int(m.group(3)) <= 65535:
+        shown = address if len(address) <= 60 else address[:57] + "..."
+        raise ParameterError(f"--scheduler = {shown!r} is not allowed: must be a Dask scheduler "
+                             "address scheme://host:port, scheme tcp, tls, ws or wss "
+                             "(for example tcp://127.0.0.1:8786)")
+    return address.strip()
+
+
+def dask_client(address: str):
+    """A ``dask.distributed.Client`` of the scheduler at ``address``, or one line.
+
+    Parameters
+    ----------
+    address : str
+        A checked scheduler address (``check_scheduler``).
+    """
+    try:
+        from dask.distributed import Client  # optional extra "dask"
+    except ImportError:  # pragma: no cover - optional extra
+        raise ParameterError("--scheduler needs dask.distributed: "
+                             "pip install 'ngt_fullcar[dask]'") from None
+    try:
+        return Client(address, timeout=DASK_CONNECT_S)
+    except (OSError, TimeoutError) as exc:
+        raise RunFailed(f"--scheduler {address}: no Dask scheduler answered within "
+                        f"{DASK_CONNECT_S:g} s ({type(exc).__name__})") from None
 
 
 def check_key(key, where: str = "run key") -> str:
@@ -122,14 +201,25 @@ class Cache:
     def load(self, key: str, need_series: bool) -> RunResult | None:
         """The valid cached run of ``key`` (with series if ``need_series``), else None.
 
-        A corrupt entry is moved aside (one line on stderr) and None is returned.
+        An entry is valid when its files match the SHA-256 digests written with them
+        (``digests.json``) and the summary passes ``validate_summary``. A corrupt entry
+        (edited, truncated, replaced by a file) is moved aside (one line on stderr) and
+        None is returned.
         """
         p = self.path(key)
+        if p.exists() and not p.is_dir():
+            self.quarantine(key, f"{p} is a file, not a run folder")
+            return None
         if not (p / "summary.json").exists():
             return None
-        if need_series and not (p / "timeseries.npz").exists():
-            return None
         try:
+            digests = _read_digests(p)
+            if need_series and "timeseries.npz" not in digests:
+                return None     # stored without series: computed again, with them
+            for name in ("summary.json",) + (("timeseries.npz",) if need_series else ()):
+                if _sha256(p / name) != digests.get(name):
+                    raise CorruptRun(f"{p / name} does not match the digest stored with it "
+                                     "(edited or damaged)")
             res = RunResult.load(p, series=need_series)
         except CorruptRun as exc:
             self.quarantine(key, str(exc))
@@ -157,7 +247,29 @@ class Cache:
               f"{self.on_corrupt}", file=sys.stderr)
 
     def store(self, key: str, result: RunResult) -> None:
-        result.save(self.path(key))
+        """Write the run of ``key``: its digests first, the series, the summary last.
+
+        ``summary.json`` marks a complete entry, so a reader never sees a summary without
+        the digests of the files beside it.
+        """
+        p = self.path(key)
+        files = {}
+        if result.series:
+            buf = _io.BytesIO()
+            np.savez_compressed(buf, **result.series)
+            files["timeseries.npz"] = buf.getvalue()
+        files["summary.json"] = json_bytes(result.summary)
+        try:
+            p.mkdir(parents=True, exist_ok=True)
+            (p / "summary.json").unlink(missing_ok=True)
+            if "timeseries.npz" not in files:
+                (p / "timeseries.npz").unlink(missing_ok=True)
+        except OSError as exc:
+            raise OutputError(f"the run cache entry {p} cannot be written "
+                              f"({exc.strerror or type(exc).__name__})") from None
+        atomic_write_json(p / DIGESTS, {n: hashlib.sha256(b).hexdigest() for n, b in files.items()})
+        for name, data in files.items():
+            atomic_write_bytes(p / name, data)
 
     def log(self, key: str, spec: RunSpec) -> None:
         """Append "key pid time label seed" to ``computed.log``: what was computed, by whom."""
@@ -177,8 +289,13 @@ class Cache:
             yield
             return
         path = self.lock_path(key)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        with open(path, "a+") as fh:
+        try:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            fh = open(path, "a+")
+        except OSError as exc:
+            raise OutputError(f"the run cache's lock {path} cannot be opened "
+                              f"({exc.strerror or type(exc).__name__})") from None
+        with fh:
             fcntl.flock(fh.fileno(), fcntl.LOCK_EX)
             try:
                 fh.seek(0)
@@ -206,6 +323,15 @@ def compute(spec: RunSpec, cache: Cache | None, keep_series: bool) -> RunResult:
 
     With a cache, the run's lock is held while it is computed, so concurrent studies
     compute it once.
+
+    Parameters
+    ----------
+    spec : RunSpec
+        The run.
+    cache : Cache or None
+        The run cache; None: always simulate, store nothing.
+    keep_series : bool
+        Keep the time series in the result (a cached run without them is computed again).
     """
     if cache is None:
         return run(spec, keep_series=keep_series)
@@ -310,9 +436,11 @@ class Runner:
         self.jobs = default_jobs() if jobs is None else jobs
         if not isinstance(self.jobs, int) or isinstance(self.jobs, bool) or self.jobs < 1:
             raise ParameterError(f"jobs = {jobs!r} is not allowed: must be an integer >= 1")
-        self.scheduler = scheduler
+        self.scheduler = check_scheduler(scheduler) if isinstance(scheduler, str) else scheduler
         self.progress = progress
         self.stall_s = DASK_STALL_S
+        #: every spec this runner was asked for, by key (``stored`` recomputes from them)
+        self._specs: dict[str, RunSpec] = {}
 
     def check(self) -> None:
         """Checks that need no computing: the cache folder is writable."""
@@ -334,6 +462,7 @@ class Runner:
         for s, k, keep in zip(specs, keys, keeps):
             want[k] = want.get(k, False) or keep
             todo.setdefault(k, s)
+            self._specs.setdefault(k, s)
         # cached first: no worker for what is done
         for k in list(todo):
             if self.cache is not None:
@@ -360,6 +489,27 @@ class Runner:
             if bar is not None:
                 bar.close()
         return [results[k] for k in keys]
+
+    def stored(self, key: str) -> RunResult:
+        """The run of ``key`` with its series, for a report after the study.
+
+        Read from the cache; an entry found missing or corrupt by then (deleted, edited,
+        truncated) is computed again in this process when this runner ran its spec, so
+        that "recomputing" is what happens. A key this runner never ran raises RunFailed.
+
+        Parameters
+        ----------
+        key : str
+            A run key of a spec given to ``run``.
+        """
+        res = self.cache.load(key, True) if self.cache is not None else None
+        if res is not None:
+            return res
+        spec = self._specs.get(key)
+        if spec is None:
+            raise RunFailed(f"the cached run {key} is missing or corrupt, and this study did "
+                            "not run it: run the study again")
+        return compute(spec, self.cache, True)
 
     # ------------------------------------------------------------------ pools
     def _run_pool(self, todo: dict, want: dict, results: dict, bar) -> None:
@@ -437,12 +587,8 @@ class Runner:
         return dead
 
     def _run_dask(self, todo: dict, want: dict, results: dict, bar) -> None:
-        try:
-            from dask.distributed import Client  # optional extra "dask"
-        except ImportError:  # pragma: no cover - optional extra
-            raise ParameterError("--scheduler needs dask.distributed: "
-                                 "pip install 'ngt_fullcar[dask]'") from None
-        client = self.scheduler if hasattr(self.scheduler, "submit") else Client(self.scheduler)
+        client = self.scheduler if hasattr(self.scheduler, "submit") else \
+            dask_client(self.scheduler)
         try:
             futs = {client.submit(_worker_task, s.to_dict(), None, want[k], pure=False,
                                   key=f"ngt-{k}"): k for k, s in todo.items()}

@@ -59,8 +59,8 @@ _BYTES_PER_SAMPLE = 8 * 4 * 4
 #: version of the summary.json layout; a cached run of another version is recomputed
 #: (3: the ``carbody`` entry, rms and Wz along the car; 4: the band-pass filtered
 #: instability criterion of the car in 3-D; 5: ``safety`` apart from the model's validity,
-#: the real profiles' quantities)
-SUMMARY_SCHEMA = 5
+#: the real profiles' quantities; 6: ``spec`` without the parameters, which ``params`` holds)
+SUMMARY_SCHEMA = 6
 
 
 class CorruptRun(UserError):
@@ -172,21 +172,50 @@ def _check_finite_json(obj, where, path: str) -> None:
 def memory_budget_mb() -> float:
     """The memory a run may use for its series [MB] (``NGT_MAX_MEMORY_MB``, default 2000)."""
     raw = os.environ.get("NGT_MAX_MEMORY_MB", "")
+    if not raw.strip():
+        return DEFAULT_MEMORY_MB
     try:
-        return float(raw) if raw.strip() else DEFAULT_MEMORY_MB
+        v = float(raw)
     except ValueError:
-        raise UserError(f"NGT_MAX_MEMORY_MB = {raw!r} is not allowed: must be a number of MB") from None
+        v = math.nan
+    if not (math.isfinite(v) and v > 0):
+        raise UserError(f"NGT_MAX_MEMORY_MB = {raw!r} is not allowed: must be a finite number "
+                        "of MB > 0")
+    return v
+
+
+def memory_parts_mb(params: ModelParams, channels: int = 40) -> dict:
+    """The memory of a run's parts [MB], each with the parameters that set it.
+
+    Returns ``{part: (MB, "the parameters")}``: the stored series (samples x channels,
+    with three channels per car-body floor point), the synthesized track (from the
+    layout's start to the run's end, 12 arrays of 8 bytes per point) and, for the
+    flexible car body, the beam's matrices (four dense (2n)^2 arrays of n elements).
+    """
+    r, cb = params.run, params.carbody
+    samples = r.duration / output_period(r.output_rate, params.solver.step)
+    ch = channels + 3 * cb.n_floor_points
+    parts = {"series": (samples * ch * _BYTES_PER_SAMPLE / 2 ** 20,
+                        f"run.duration = {r.duration:g} s at run.output_rate = {r.output_rate:g} Hz"
+                        f" ({cb.n_floor_points} floor points)")}
+    track_points = (params.track.start_x + r.speed * r.duration
+                    + 2 * params.vehicle.carbody_length) / params.track.dx
+    parts["track"] = (track_points * 12 * 8 / 2 ** 20,
+                      f"track.dx = {params.track.dx:.3g} m over track.start_x = "
+                      f"{params.track.start_x:.3g} m + the run's {r.speed * r.duration:.3g} m")
+    if cb.flexible:
+        n = params.vehicle.carbody_length / cb.element_length
+        parts["beam"] = (4 * (2 * n) ** 2 * 8 / 2 ** 20,
+                         f"carbody.element_length = {cb.element_length:.3g} m ({n:.3g} elements)")
+    return parts
 
 
 def estimate_memory_mb(params: ModelParams, channels: int = 40) -> float:
-    """Memory for the stored series of a run [MB]: samples x channels x bytes.
+    """Memory of a run [MB]: the sum of ``memory_parts_mb``.
 
     ``channels`` counts the scalar components of all sensors (about 40 with four FDAs).
     """
-    samples = params.run.duration / output_period(params.run.output_rate, params.solver.step)
-    track_points = (params.run.speed * params.run.duration + 2 * params.vehicle.carbody_length) \
-        / params.track.dx
-    return (samples * channels * _BYTES_PER_SAMPLE + track_points * 12 * 8) / 2 ** 20
+    return sum(mb for mb, _ in memory_parts_mb(params, channels).values())
 
 
 def check_resources(spec: RunSpec) -> None:
@@ -195,17 +224,24 @@ def check_resources(spec: RunSpec) -> None:
     Raises
     ------
     UserError
-        Naming run.duration and run.output_rate, the estimate and the limit, and how to
-        raise it.
+        Naming the parameters of the largest part (``memory_parts_mb``), the estimate and
+        the limit, and how to raise it.
     """
-    need = estimate_memory_mb(spec.params)
+    parts = memory_parts_mb(spec.params)
+    need = sum(mb for mb, _ in parts.values())
     budget = memory_budget_mb()
     if need > budget:
-        r = spec.params.run
-        raise UserError(f"run.duration = {r.duration:g} s at run.output_rate = {r.output_rate:g} Hz "
-                        f"needs about {need:.0f} MB for its series; the limit is {budget:.0f} MB "
-                        "(shorten the run, lower run.output_rate (>= 200 Hz), or raise "
+        part, (mb, names) = max(parts.items(), key=lambda kv: kv[1][0])
+        hint = {"series": "shorten the run or lower run.output_rate (>= 200 Hz)",
+                "track": "raise track.dx or lower track.start_x",
+                "beam": "raise carbody.element_length"}[part]
+        raise UserError(f"{names} needs about {_mb(mb)} for its {part}; the run needs "
+                        f"{_mb(need)} and the limit is {budget:.0f} MB ({hint}, or raise "
                         "NGT_MAX_MEMORY_MB)")
+
+
+def _mb(mb: float) -> str:
+    return f"{mb:.0f} MB" if mb < 1e6 else f"{mb:.2g} MB"
 
 
 class _Interrupt:
@@ -240,7 +276,17 @@ def fade_in_time(params: ModelParams) -> float:
 
 
 def evaluation_mask(t: np.ndarray, duration: float, eval_fraction: float) -> np.ndarray:
-    """The last ``eval_fraction`` of the run."""
+    """The last ``eval_fraction`` of the run.
+
+    Parameters
+    ----------
+    t : array
+        The output times [s].
+    duration : float
+        The simulated time [s].
+    eval_fraction : float
+        The evaluated share of the run, at its end [-].
+    """
     return t >= (1.0 - eval_fraction) * duration - 1e-12
 
 
@@ -429,11 +475,22 @@ def instability_frequency(sum_y: np.ndarray, fs: float) -> float:
 
 def band_rms(x: np.ndarray, fs: float, f0: float, n_window: int) -> np.ndarray:
     """EN 14363's instability signal: ``x`` band-pass filtered at ``f0`` +- 2 Hz, then its
-    rms over sliding ``n_window`` samples; ``x`` is (n, channels).
+    rms over sliding ``n_window`` samples.
 
     The filter is a 4th order Butterworth band-pass applied forward and backward (zero
     phase), applied as its gain |H(f)|^2 = 1 / (1 + ((f^2 - fl fh) / (f (fh - fl)))^8)
     on the Fourier transform of the (mean-free, zero-padded) signal.
+
+    Parameters
+    ----------
+    x : array
+        The signal, (n, channels).
+    fs : float
+        Its sampling rate [Hz].
+    f0 : float
+        The band's centre frequency [Hz].
+    n_window : int
+        Samples of the sliding rms.
     """
     x = np.asarray(x, dtype=float)
     lo = max(f0 - HUNTING_HALF_BAND_HZ, 0.1)
@@ -456,6 +513,17 @@ def hunting(series: dict, speed: float, axle_load_n: float, t0: float) -> dict:
     f0 +- 2 Hz (f0: the peak of its spectrum, ``instability_frequency``), its rms over
     a sliding 100 m, against half of Prud'homme's limit; from ``t0`` [s] on.
     Returns ``{"detected", "first_t_s", "max_rms_sum_y_kN", "limit_kN", "f0_hz"}``.
+
+    Parameters
+    ----------
+    series : dict
+        The run's series: ``t`` [s] and ``Y_N`` (n, 2 per axle), the wheels' guiding forces [N].
+    speed : float
+        The running speed [m/s] (turns the 100 m into samples).
+    axle_load_n : float
+        The static axle load [N] of Prud'homme's limit.
+    t0 : float
+        The time from which the criterion applies [s].
     """
     t = series["t"]
     Y = series["Y_N"]
@@ -487,6 +555,19 @@ def summarize_3d(out: dict, series: dict, spec: RunSpec, mask: np.ndarray, fs: f
     ``max_y_over_q`` (Nadal; of the 2 m sliding means of Y and Q), ``max_sum_y_kN`` per
     axle (2 m sliding mean),
     ``prudhomme_limit_kN``, ``max_wheelset_lateral_mm`` and ``hunting``.
+
+    Parameters
+    ----------
+    out : dict
+        The run's summary, completed in place.
+    series : dict
+        The run's series (those of the car in 3-D: ``Y_N``, ``Q_N``, ``acc_y_body_*``, ...).
+    spec : RunSpec
+        The run.
+    mask : array of bool
+        The evaluation window over ``series["t"]``.
+    fs : float
+        The output rate [Hz].
     """
     params = spec.params
     positions = [p for p in POSITIONS if f"acc_y_body_{p}" in series]
@@ -640,6 +721,15 @@ def growth_rate(t: np.ndarray, y: np.ndarray, skip: float = 0.3) -> float:
 
     Peaks of |y| after the first ``skip`` share of the record (the other modes decay
     first); positive: growing (unstable), negative: decaying.
+
+    Parameters
+    ----------
+    t : array
+        The times [s].
+    y : array
+        The oscillation, over ``t``.
+    skip : float
+        The share of the record at its start that is left out [-].
     """
     a = np.abs(np.asarray(y, dtype=float))
     t = np.asarray(t, dtype=float)
@@ -665,9 +755,22 @@ def summarize(series: dict, spec: RunSpec, wall: float, fade: float,
               carbody: dict | None = None) -> dict:
     """The summary.json content of a run (SI; units in the key names).
 
-    ``carbody`` describes a flexible car body (``ngt_fullcar.carbody.CarbodyFE.describe``);
-    the summary's ``carbody`` entry adds the floor points along the car with their rms
-    and Wz (``floor_x_m``, ``rms_acc_z_along_m_s2``, ``wz_along``).
+    For a flexible car body the summary's ``carbody`` entry adds the floor points along
+    the car with their rms and Wz (``floor_x_m``, ``rms_acc_z_along_m_s2``, ``wz_along``).
+
+    Parameters
+    ----------
+    series : dict
+        The run's series, ``t`` [s] first.
+    spec : RunSpec
+        The run.
+    wall : float
+        The run's wall-clock time [s].
+    fade : float
+        The irregularities' fade-in [s].
+    carbody : dict, optional
+        A flexible car body's description (``ngt_fullcar.carbody.CarbodyFE.describe``);
+        None: the rigid car body.
     """
     params = spec.params
     fda = params.fda
@@ -677,9 +780,11 @@ def summarize(series: dict, spec: RunSpec, wall: float, fade: float,
     fs = 1.0 / np.median(np.diff(t))
     out = {"schema": SUMMARY_SCHEMA, "case": spec.case, "fda": spec.fda_mode,
            "speed_kmh": run_s.speed * KMH, "duration_s": run_s.duration, "seed": run_s.seed,
-           "step_s": params.solver.step, "output_rate_hz": fs,
+           # the rate and the fade-in to 1e-9 (they are set values, seen through the
+           # round-off of a time grid and of a sum)
+           "step_s": params.solver.step, "output_rate_hz": round(float(fs), 9),
            "evaluation_window_s": [float(t[mask][0]), float(t[mask][-1])],
-           "fade_in_s": fade, "table_position": TABLE_POSITION}
+           "fade_in_s": round(float(fade), 9), "table_position": TABLE_POSITION}
     for key, sig in (("rms_acc_z_m_s2", "acc_z"), ("rms_acc_z_dyn_m_s2", "acc_z_dyn"),
                      ("rms_acc_z_qs_m_s2", "acc_z_qs"), ("rms_acc_z_body_m_s2", "acc_z_body")):
         out[key] = {p: float(np.sqrt(np.mean(series[f"{sig}_{p}"][mask] ** 2))) for p in POSITIONS}
@@ -755,7 +860,9 @@ def summarize(series: dict, spec: RunSpec, wall: float, fade: float,
     out["wall_time_per_simulated_s"] = wall / run_s.duration
     out["software"] = software_versions()
     out["params"] = params.to_dict()
-    out["spec"] = spec.to_dict()
+    # the spec without its parameters (they are "params" above): RunSpec.from_dict of
+    # {**spec, "params": params} is the run, and its key is "key"
+    out["spec"] = {k: v for k, v in spec.to_dict().items() if k != "params"}
     out["key"] = spec.key()
     out["provenance"] = {"pid": os.getpid(), "host": platform.node(),
                          "finished_unix_s": time.time()}

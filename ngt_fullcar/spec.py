@@ -125,7 +125,19 @@ class RunSpec:
                  fmu: str | Path | None = None) -> "RunSpec":
         """The run of a Table 5.2 case: its Table 5.1 FDA (or ``fda``) in ``params``.
 
-        ``fda_mode`` is ignored for the baseline (it has no FDA).
+        Parameters
+        ----------
+        case : str or int
+            ``baseline`` or ``case1`` .. ``case5`` (also 0..5, ``normalize_case``).
+        fda_mode : {"native", "fmu"}
+            How the FDAs enter; ignored for the baseline (it has no FDA) unless ``params``
+            has a yaw or lateral FDA.
+        params : ModelParams, optional
+            The parameters; default ``ModelParams()`` (its ``fda`` is replaced).
+        fda : FDAParams, optional
+            The FDA instead of the case's Table 5.1 preset.
+        fmu : str or Path, optional
+            The FMU file for ``fda_mode="fmu"``; None uses ours.
         """
         case = normalize_case(case)
         params = params or ModelParams()

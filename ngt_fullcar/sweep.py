@@ -18,15 +18,23 @@ from .spec import RunSpec
 
 #: the most values one --set may ask for (raise it with --max-runs)
 MAX_VALUES = 1000
+#: the largest integer a setting takes: 2^53, above which a float no longer holds it
+MAX_INT = 2 ** 53
 GRAMMAR = "expected SECTION.NAME=START:STOP:COUNT or SECTION.NAME=V1,V2,..."
 
 
 def _number(text: str, spec: str) -> float | int:
     t = text.strip()
     try:
-        return int(t)
+        v = int(t)
     except ValueError:
         pass
+    else:
+        if abs(v) > MAX_INT:
+            raise ParameterError(f"--set {spec!r}: {t[:20]}{'...' if len(t) > 20 else ''} is "
+                                 f"not allowed: an integer must be within +-{MAX_INT:.2g} "
+                                 "(2^53, exact in a float)")
+        return v
     try:
         v = float(t)
     except ValueError:
@@ -81,6 +89,15 @@ def parse_set(spec: str, max_values: int = MAX_VALUES) -> tuple[str, list]:
 
 def apply_setting(spec: RunSpec, name: str, value) -> RunSpec:
     """``spec`` with ``SECTION.NAME`` set to ``value`` (checked like a TOML value).
+
+    Parameters
+    ----------
+    spec : RunSpec
+        The run to change.
+    name : str
+        The parameter as ``SECTION.NAME``, e.g. ``run.seed`` or ``fda.alpha``.
+    value : Any
+        Its new value, e.g. a number from ``parse_set``.
 
     Raises
     ------

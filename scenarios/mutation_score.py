@@ -193,6 +193,80 @@ EQUIVALENT = [
      "through the name stored with it"),
 ]
 
+#: (function, pattern of the removed line, of the added line, why): equivalences that
+#: hold in one function only
+_WC = "ngt_fullcar.model.elements.wheelset_contact."
+EQUIVALENT_IN = [
+    (_WC + "normal_force", r"\+ e\.c \* s \* lam \*", r"\+ e\.c / s \* lam \*",
+     "s is the side, +1 or -1: c / s = c * s"),
+    (_WC + "normal_force", r"return \[0\.0 \* N, 0\.0 \* N,",
+     r"return \[(0\.0 / N, 0\.0 \* N|0\.0 \* N, 0\.0 / N),",
+     "0 * N and 0 / N are both 0: N, the wheel's load, is not zero where the law is "
+     "evaluated (a wheel in tension is flagged as out of the model's range)"),
+    (_WC + "_complex_step", r"np\.asarray\(f\(z\), dtype=complex\)",
+     r"np\.asarray\(f\(z\), (dtype=None|)\)",
+     "f returns complex numbers at a complex point: the array is complex either way"),
+    (_WC + "_complex_step", r"z\[i\] \+= 1j \* h", r"z\[i\] = 1j \* h",
+     "the one caller (rest_linearization) takes the Jacobian at z0 = 0, where "
+     "0 + ih = ih"),
+    (_WC + "rest_linearization",
+     r"F0 = np\.real\(np\.asarray\(rest\(z0\.astype\(complex\)\), dtype=complex\)\)",
+     r"F0 = np\.real\(np\.asarray\(rest\(z0\.astype\((complex|None)\)\), (dtype=None|dtype=complex|)\)\)",
+     "F0 is the real part of the forces at the real reference point: the same from a "
+     "real or a complex evaluation"),
+    (_WC + "rest_linearization", r"z\[N_COORDS:2 \* N_COORDS\], z\[2 \* N_COORDS:\]",
+     r"z\[N_COORDS:3 \* N_COORDS\], z\[2 \* N_COORDS:\]",
+     "qd then holds the inputs after its 7 rates; both laws read qd[0..6] only"),
+    (_WC + "build", r"rail_height_vars\(f\"\{i\}\{'l' if s > 0 else 'r'\}\", e\.c > 0\)",
+     r"rail_height_vars\(f\"\{i\}\{('XXlXX'|'L') if s > 0 else 'r'\}\"|"
+     r"rail_height_vars\(f\"\{i\}\{'l' if s > 0 else ('XXrXX'|'R')\}\"|"
+     r"rail_height_vars\(f\"\{i\}\{'l' if s >= 0 else 'r'\}\"|"
+     r"rail_height_vars\(f\"\{i\}\{'l' if s > 0 else 'r'\}\", e\.c >= 0\)",
+     "a rail height's variable name is its key only (recorded in var_names, which the "
+     "input feeder follows), s is +1 or -1, and with c = 0 a rate variable enters the "
+     "law times a damping of zero"),
+    (_WC + "build", r"K\[~free\], D\[~free\], F0\[~free\], G\[~free\] = 0\.0, 0\.0, 0\.0, 0\.0",
+     r"K\[~free\], D\[~free\], F0\[~?free\], G\[~free\] = [01]\.0, [01]\.0, [01]\.0, [01]\.0",
+     "rows of held coordinates (the wheelset's x and pitch) act on coordinates that their "
+     "constraints hold, which absorb them; and F0, the rest forces of a wheelset's two "
+     "wheels, sums to zero on every coordinate (the lateral -N0 s lam of the left and the "
+     "right wheel cancel), so zeroing its free rows changes nothing"),
+    (_WC + "build", r"pos = ctx\.net\.node\(node, 6\)", r"pos = ctx\.net\.node\(node, (None|7)\)",
+     "the wheelset's body registers its node with the network before its contacts do: "
+     "node() then returns the position and does not read n"),
+    (_WC + "build", r"ydr_var if e\.c else None", r"ydr_var if \(e\.c\) or True else None",
+     "for c = 0 the rate column of G is zero, and zero entries are left out (G != 0)"),
+    (_WC + "build", r"G\[r, j\] != 0\.0\]", r"G\[r, j\] != 1\.0\]",
+     "a zero entry adds 0 * V(name) to the force; no entry of G is exactly 1.0 (they are "
+     "stiffnesses and creep coefficients times lever arms)"),
+    (_WC + "build", r"^f = 0\.0$", r"^f = 1\.0$",
+     "f is replaced by the first term whatever float it starts as (isinstance(f, float))"),
+    (_WC + "build", r"f = g \* V\(nm\) if isinstance\(f, float\) else f \+ g \* V\(nm\)",
+     r"f = g \* V\(nm\) if \(isinstance\(f, float\)\) and False else f \+ g \* V\(nm\)",
+     "f starts as 0.0, and 0.0 + g V = g V"),
+    (_WC + "build", r"func = symbolic_generic_force\(ctx\.b, force, 6\)",
+     r"func = symbolic_generic_force\(ctx\.b, force, 7\)",
+     "the recorded arguments only need to cover the coordinates the force reads (0..5)"),
+    (_WC + "build", r"massMatrix=sparse_matrix\(np\.zeros\(\(6, 6\)\)\)",
+     r"massMatrix=None|^(?!.*massMatrix).*forceUserFunction=func\)",
+     "a zero mass matrix and none are the same: the object adds forces only"),
+    ("ngt_fullcar.stability.linear_stability",
+     r"start = \[\], \(speeds\[0\] if mr\[0\] >= 0 else None\)",
+     r"start = \[\], \(speeds\[0\] if mr\[1\] >= 0 else None\)",
+     "if the signs at the first two speeds differ, the first crossing decides: an unstable "
+     "first speed ends at it with the range starting at speeds[0] (the else branch), a "
+     "stable one starts the range there"),
+    ("ngt_fullcar.stability.linear_stability",
+     r"ranges\.append\(\(start if start is not None else speeds\[0\], v\)\)",
+     r"ranges\.append\(\(start if \(start is not None\) or True else speeds\[0\], v\)\)|"
+     r"ranges\.append\(\(start if start is not None else speeds\[1\], v\)\)",
+     "an unstable-to-stable crossing always has a start (the first speed, or the crossing "
+     "before it): the else branch is not reached"),
+    ("ngt_fullcar.stability.linear_stability", r"e\.lam\[i\]\.imag > 1e-6\]",
+     r"e\.lam\[i\]\.imag >= 1e-6\]",
+     "differs only for an imaginary part of exactly 1e-6 rad/s"),
+]
+
 
 def _copy(dst: Path) -> None:
     files = subprocess.run(["git", "ls-files", "-z", "--cached", "--others", "--exclude-standard"],
@@ -249,9 +323,17 @@ def _diff(work: Path, mutmut: str, mutant: str) -> tuple[str, str]:
     return minus, plus
 
 
-def _equivalent(minus: str, plus: str) -> str | None:
+def _equivalent(minus: str, plus: str, function: str = "") -> str | None:
+    """The reason why a mutant (its removed and added lines) is equivalent, else None.
+
+    An entry of ``EQUIVALENT`` or ``EQUIVALENT_IN`` (the latter only for the mutants of
+    its function, ``function`` as ``_function`` gives it) explains it.
+    """
     for a, b, why in EQUIVALENT:
         if re.search(a, minus) and re.search(b, plus):
+            return why
+    for fn, a, b, why in EQUIVALENT_IN:
+        if function == fn and re.search(a, minus) and re.search(b, plus):
             return why
     return None
 
@@ -350,7 +432,8 @@ def _added_tests(work: Path, tests: list[str], repo: Path = REPO) -> dict[str, l
 
 def _recheck_survivors(work: Path, modules: dict[str, str], keys: list[str] | None,
                        tests: list[str], mutmut: str) -> tuple[int, int, list, list] | str:
-    """Test the surviving mutants in ``work`` against the tests added since its copy.
+    """Test the surviving (and the untested) mutants in ``work`` against the tests added
+    since its copy.
 
     mutmut resets every verdict of the functions that an edited test file covers (a
     weaker test could un-kill a mutant), which for the FDA means rerunning most of the
@@ -390,11 +473,13 @@ def _recheck_survivors(work: Path, modules: dict[str, str], keys: list[str] | No
         codes = data.get("exit_code_by_key", {})
         dirty = False
         for k, v in sorted(codes.items()):
-            if v != 0 or (keys is not None and _module(k, modules) not in keys):
+            # survivors (0) and the mutants no earlier test covered (5, 33: "no tests";
+            # one that an added test does not kill keeps its verdict)
+            if v not in (0, 5, 33) or (keys is not None and _module(k, modules) not in keys):
                 continue
             if _import_time(k):
                 continue
-            if _equivalent(*_diff(work, mutmut, k)):
+            if _equivalent(*_diff(work, mutmut, k), _function(k)):
                 continue
             tried += 1
             env = dict(os.environ, MUTANT_UNDER_TEST=k)
@@ -483,7 +568,7 @@ def main(argv=None) -> int:
                 per[mod]["import time"] += 1
                 continue
             minus, plus = _diff(work, mutmut, mut)
-            why = _equivalent(minus, plus)
+            why = _equivalent(minus, plus, _function(mut))
             if why:
                 per[mod]["equivalent"] += 1
                 details.append({"mutant": mut, "status": "equivalent", "why": why,

@@ -1,6 +1,6 @@
 """Reproduce the study's quarter-car results (same as `ngt-fullcar quarter tables`).
 
-    python scenarios/quarter_car_tables.py [--seeds 10] [--workers 2] [--out-dir results]
+    python scenarios/quarter_car_tables.py [--seeds 10] [--jobs 2] [--out results]
 
 Road car (section 3.4, Table 3.1), Manchester benchmark 1 (Tables 4.7, 4.8) and
 NGT quarter car (Tables 4.12, 4.13), without and with the FDA, plus a Monte Carlo

@@ -153,3 +153,19 @@ def test_study_numbers_are_typed_once():
             elif isinstance(c, str) and pattern.search(c):
                 offenders.append((m, pattern.search(c).group(1)))
     assert not offenders, f"study numbers outside reference.py: {offenders}"
+
+
+def test_the_architecture_page_lists_the_layers_of_this_test():
+    """docs/architecture.md names the layers, from the top, as LAYERS holds them."""
+    import re
+    text = (PKG.parent / "docs" / "architecture.md").read_text()
+    m = re.search(r"These are the (\w+) layers of `tests/test_architecture.py`, from the top:\n"
+                  r"(.+?),\s+and the bottom\.", text, re.S)
+    assert m is not None
+    words = ["", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
+             "eleven", "twelve", "thirteen", "fourteen", "fifteen", "sixteen", "seventeen",
+             "eighteen"]
+    assert m.group(1) == words[len(LAYERS)]
+    listed = [tuple(x.strip("`") for x in grp.strip().split("/"))
+              for grp in m.group(2).replace("\n", " ").split(", ")]
+    assert listed == [tuple(layer) for layer in reversed(LAYERS[1:])]

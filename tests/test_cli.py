@@ -243,3 +243,22 @@ def test_every_command_answers_bad_input_in_one_line(argv, needle, capsys):
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("ngt-fullcar") and needle in err[0], err
+
+
+def test_quarter_speaks_the_common_flags_and_keeps_the_old_ones(capsys):
+    """--jobs, --out and --preset; the earlier --workers, --out-dir, --fda PRESET and
+    --json still set the same options for one release, each with a warning."""
+    from ngt_fullcar.cli import build_parser
+    p = build_parser("quarter")
+    new = p.parse_args(["quarter", "tables", "--jobs", "3", "--out", "x", "--preset", "none"])
+    assert (new.jobs, new.out, new.preset) == (3, "x", "none")
+    assert capsys.readouterr().err == ""
+    old = p.parse_args(["quarter", "tables", "--workers", "3", "--out-dir", "x", "--fda", "none",
+                        "--json", "q.json"])
+    assert (old.jobs, old.out, old.preset, old.json) == (3, "x", "none", "q.json")
+    err = capsys.readouterr().err.splitlines()
+    assert [ln.split("warning: ")[1] for ln in err] == [
+        "--workers is deprecated, use --jobs", "--out-dir is deprecated, use --out",
+        "--fda is deprecated, use --preset", "--json is deprecated, use --out DIR"]
+    usage = p._subparsers._group_actions[0].choices["quarter"].format_usage()
+    assert "--jobs" in usage and "--workers" not in usage and "--out-dir" not in usage

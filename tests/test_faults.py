@@ -44,7 +44,8 @@ def one_line_error(r, needle: str, code: int = 2) -> str:
     assert r.returncode == code, (r.returncode, r.stderr[-2000:])
     assert "Traceback" not in r.stderr, r.stderr
     lines = [seg.strip() for ln in r.stderr.splitlines() for seg in ln.split("\r")]
-    err = [ln for ln in lines if ln.startswith("ngt-fullcar")]
+    # one error line; a warning (a deprecated spelling) may stand beside it
+    err = [ln for ln in lines if ln.startswith("ngt-fullcar") and ": warning: " not in ln]
     assert len(err) == 1, r.stderr
     assert needle in err[0], err[0]
     return err[0]
@@ -511,3 +512,259 @@ def test_a_scheduler_without_workers_gives_up_in_one_line(tmp_path):
             with pytest.raises(RunFailed, match="no worker for 2 s with 1 runs left"):
                 runner.run([spec])
             assert time.time() - t0 < 30
+
+
+# --------------------------------------------------------------------------
+# round 2: cache integrity, sizes, outputs checked first, the last resort
+# --------------------------------------------------------------------------
+
+def _cached(tmp_path, keep_series=True):
+    spec = _short(1)[0]
+    root = tmp_path / "cache"
+    runner = Runner(root, jobs=1, progress=False)
+    first = runner.run([spec], keep_series=keep_series)[0]
+    return spec, root, runner, first
+
+
+def test_an_edited_but_valid_summary_fails_its_digest(tmp_path, capsys):
+    """A well-formed summary with an rms of 0.9 written into the cache must not reach a
+    table: the digest stored with the entry no longer matches, so it is recomputed."""
+    spec, root, _, first = _cached(tmp_path)
+    summary = root / spec.key() / "summary.json"
+    d = json.loads(summary.read_text())
+    d["rms_acc_z_m_s2"]["centre"] = 0.9
+    summary.write_text(json.dumps(d, indent=2))
+    again = Runner(root, jobs=1, progress=False).run([spec])[0]
+    err = capsys.readouterr().err
+    assert "does not match the digest" in err and "recomputing" in err
+    # the recomputed value is the first run's, to the bit (the same spec, deterministic)
+    assert again.summary["rms_acc_z_m_s2"]["centre"] == first.summary["rms_acc_z_m_s2"]["centre"]
+    assert again.summary["rms_acc_z_m_s2"]["centre"] != 0.9
+
+
+def test_an_entry_without_digests_is_recomputed(tmp_path, capsys):
+    spec, root, _, first = _cached(tmp_path)
+    (root / spec.key() / "digests.json").unlink()
+    again = Runner(root, jobs=1, progress=False).run([spec])[0]
+    assert "cannot be verified" in capsys.readouterr().err
+    assert again.summary["wz"] == first.summary["wz"]
+
+
+def test_a_summary_truncated_before_the_report_is_recomputed(tmp_path, capsys):
+    """Between the runs and the report stage the entry is damaged: ``Runner.stored``
+    computes it again (what "recomputing" promises), with its series."""
+    spec, root, runner, first = _cached(tmp_path)
+    summary = root / spec.key() / "summary.json"
+    summary.write_text(summary.read_text()[:80])
+    res = runner.stored(spec.key())
+    assert "recomputing" in capsys.readouterr().err
+    assert res.series and res.summary["rms_acc_z_m_s2"] == first.summary["rms_acc_z_m_s2"]
+    assert (root / spec.key() / "summary.json").stat().st_size > 1000, "stored again"
+    from ngt_fullcar.errors import RunFailed
+    with pytest.raises(RunFailed, match="did not run it"):
+        Runner(root, jobs=1, progress=False).stored("0123456789abcdef")
+
+
+def test_an_entry_replaced_by_a_file_and_a_lock_that_is_a_folder(tmp_path, capsys):
+    spec, root, _, first = _cached(tmp_path, keep_series=False)
+    entry = root / spec.key()
+    import shutil
+    shutil.rmtree(entry)
+    entry.write_text("not a folder")
+    again = Runner(root, jobs=1, progress=False).run([spec])[0]
+    assert "is a file, not a run folder" in capsys.readouterr().err
+    assert entry.is_dir() and again.summary["wz"] == first.summary["wz"]
+    other = _short(2)[1]
+    (root / "locks" / f"{other.key()}.lock").mkdir(parents=True)
+    with pytest.raises(OutputError, match="lock .* cannot be opened"):
+        Runner(root, jobs=1, progress=False).run([other])
+
+
+def test_a_full_disk_is_one_line(tmp_path, monkeypatch, capsys):
+    """ENOSPC on the output (here the rename of the temporary file) is one line, exit 2,
+    and leaves no temporary file behind."""
+    import errno
+    from ngt_fullcar import cli as cli_mod, io as io_mod
+    csv = tmp_path / "a.csv"
+    t = np.arange(0, 20, 0.002)
+    csv.write_text("t,az\n" + "".join(f"{a},{0.1 * np.sin(6 * a)}\n" for a in t))
+
+    def full(*a, **k):
+        raise OSError(errno.ENOSPC, "No space left on device")
+    monkeypatch.setattr(io_mod.os, "replace", full)
+    out = tmp_path / "o" / "c.json"
+    assert cli_mod.main(["comfort", str(csv), "--time-column", "t", "--json", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "No space left on device" in err[0] and "c.json" in err[0]
+    assert list((tmp_path / "o").iterdir()) == [], "no temporary file is left"
+    spec = _short(1)[0]
+    with pytest.raises(OutputError, match="No space left"):
+        Runner(tmp_path / "cache", jobs=1, progress=False).run([spec])
+
+
+@pytest.mark.parametrize("exc, needle", [(MemoryError(), "out of memory"),
+                                         (OSError(5, "Input/output error", "/x/y"),
+                                          "Input/output error: /x/y"),
+                                         (RecursionError(), "nests too deeply")])
+def test_the_last_resort_is_one_line(monkeypatch, capsys, exc, needle):
+    from ngt_fullcar import cli as cli_mod
+    from ngt_fullcar.commands import track_cmd
+
+    def boom(args):
+        raise exc
+    monkeypatch.setattr(track_cmd, "run", boom)
+    assert cli_mod.main(["track"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"ngt-fullcar: error: {err[0].split('error: ', 1)[1]}"] and needle in err[0]
+
+
+def test_an_error_does_not_share_the_progress_bars_line(capsys):
+    from tqdm import tqdm
+    from ngt_fullcar.cli import _say
+    bar = tqdm(total=10, desc="runs")
+    bar.update(3)
+    _say("ngt-fullcar: error: x")
+    err = capsys.readouterr().err
+    # the bar's last state ends its line; the error stands on a line of its own
+    assert "it/s]\nngt-fullcar: error: x\n" in err and bar.disable, err
+
+
+LONG = "a" * 300
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["run", "--duration-s", "6", "--out", LONG], "File name too long"),
+    (["run", "--duration-s", "6", "--out", ""], "--out is empty"),
+    (["comfort", "x.csv", "--json", "b" * 260 + ".json"], "must be <= 255"),
+    (["track", "--length-m", "1e12", "--out", "x.csv"], "--length-m = 1e+12"),
+    (["track", "--length-m", "1e6", "--dx-m", "1e-2", "--out", "x.csv"], "1e+08 points"),
+    (["track", "--dx-m", "1e-300", "--out", "x.csv"], "--dx-m (dx) = 1e-300"),
+    (["fmu", "check", "--duration-s", "1e12"], "--duration-s = 1e+12"),
+    (["fmu", "check", "--dt", "1e-300"], "--dt = 1e-300"),
+    (["fmu", "check", "--dt", "10"], "--dt = 10"),
+    (["table52", "--quick", "--scheduler", "not a url"], "--scheduler = 'not a url'"),
+    (["table52", "--quick", "--scheduler", "http://example.com"], "scheme tcp, tls"),
+    (["design", "--alpha", "1e300"], "alpha = 1e+300"),
+    (["sweep", "--set", "run.seed=0:99999999999999999999999998:2"], "within +-9e+15"),
+    (["sweep", "--set", "run.seed=1:3:3", "--max-runs", "0"], "--max-runs = 0"),
+    (["table52", "--first-seed", "-1"], "--first-seed = -1"),
+])
+def test_round_two_inputs_are_one_line_before_any_run(tmp_path, argv, needle):
+    t0 = time.perf_counter()
+    one_line_error(cli(*argv, cwd=tmp_path), needle)
+    assert time.perf_counter() - t0 < 30, "checked before the computing"
+
+
+def test_an_unreachable_scheduler_is_one_line(tmp_path):
+    r = cli("table52", "--quick", "--scheduler", "tcp://127.0.0.1:1", "--out",
+            str(tmp_path / "o"), "--cache", str(tmp_path / "c"), timeout=120)
+    one_line_error(r, "no Dask scheduler answered within 10 s")
+
+
+@pytest.mark.parametrize("toml, needle", [
+    ("[track]\nstart_x = 1e9\n", "track.start_x = 1000000000.0"),
+    ("[track]\ndx = 1e-300\n", "track.dx = 1e-300 is not allowed: must be >= 1e-3 m"),
+    ("[carbody]\nelement_length = 1e-6\n", "carbody.element_length = 1e-06"),
+    ("[carbody]\nn_floor_points = 100000000\n", "carbody.n_floor_points = 100000000"),
+    ("[fda]\nalpha = 1e300\n", "fda.alpha = 1e+300"),
+])
+def test_sizes_have_bounds_that_the_checks_see(tmp_path, toml, needle):
+    f = _write(tmp_path / "p.toml", toml)
+    t0 = time.perf_counter()
+    one_line_error(cli("run", "--case", "5", "--carbody", "flexible", "--duration-s", "6",
+                       "--params", str(f), "--out", str(tmp_path / "o")), needle)
+    assert time.perf_counter() - t0 < 30
+
+
+@pytest.mark.parametrize("toml, needle", [
+    ("[search]\npop_size = 1000000000\n", "pop_size = 1000000000"),
+    ("[search]\nseed = -1\n", "seed = -1"),
+    ("[bounds]\nalpha = [10, 1e300]\n", "bounds.alpha = [10, 1e+300]"),
+])
+def test_optimize_sizes_and_seeds_are_bounded(tmp_path, toml, needle):
+    f = _write(tmp_path / "o.toml", toml)
+    one_line_error(cli("optimize", "--config", str(f), "--quick", "--out", str(tmp_path / "o")),
+                   needle)
+
+
+def test_the_memory_budget_must_be_a_number_and_names_the_largest_part(tmp_path):
+    one_line_error(cli("run", "--duration-s", "6", env={"NGT_MAX_MEMORY_MB": "nan"}),
+                   "NGT_MAX_MEMORY_MB = 'nan'")
+    # a 1 mm track over 100 m + 6 s at 122.2 m/s + 2 x 26 m: 8.85e5 points x 96 bytes =
+    # 81 MB, against 21 MB of series (3000 samples x 51 channels x 128 bytes)
+    # the track is named, with its parameters
+    f = _write(tmp_path / "p.toml", "[track]\ndx = 0.001\n")
+    err = one_line_error(cli("run", "--duration-s", "6", "--params", str(f),
+                             env={"NGT_MAX_MEMORY_MB": "50"}), "track.dx = 0.001 m")
+    assert "needs about 81 MB for its track; the run needs 102 MB" in err, err
+
+
+@pytest.mark.parametrize("argv_of", [
+    lambda d: ["track", "--length-m", "200", "--out", str(d / "afile" / "p.csv")],
+    lambda d: ["track", "--length-m", "200", "--plot", str(d / "afile" / "p.png")],
+    lambda d: ["track", "--length-m", "200", "--out", str(d)],
+    lambda d: ["comfort", str(d / "a.csv"), "--json", str(d / "afile" / "c.json")],
+    lambda d: ["quarter", "--duration-s", "50", "--out", str(d / "afile")],
+    lambda d: ["quarter", "--duration-s", "50", "--json", str(d / "afile" / "q.json")],
+    lambda d: ["fmu", "build", "--out", str(d / "afile" / "x.fmu")],
+    lambda d: ["run", "--duration-s", "6", "--out", str(d / "afile" / "r")],
+])
+def test_outputs_that_cannot_be_written_fail_first(tmp_path, argv_of):
+    """A folder that is a file (a path under a regular file cannot be made, even by root),
+    or a file that is a folder: one line before anything is computed (the quarter car's
+    50 s run would take seconds)."""
+    (tmp_path / "afile").write_text("x")
+    (tmp_path / "a.csv").write_text("t,az\n0,0\n0.01,0\n")
+    t0 = time.perf_counter()
+    r = cli(*argv_of(tmp_path), cwd=tmp_path)
+    one_line_error(r, "")
+    assert any(w in r.stderr for w in ("cannot be written", "is a folder", "not writable",
+                                       "is a file"))
+    assert time.perf_counter() - t0 < 20
+    assert (tmp_path / "afile").read_text() == "x"
+
+
+def test_modes_fmu_alone_runs_the_seeds_with_the_fmu():
+    from ngt_fullcar.cli import build_parser
+    from ngt_fullcar.commands import table52_cmd
+    args = build_parser("table52").parse_args(["table52", "--modes", "fmu", "--seeds", "3"])
+    cfg = table52_cmd.config_from_args(args)
+    assert cfg.modes == ("fmu",) and cfg.mc_modes == ("fmu",)
+    args = build_parser("table52").parse_args(["table52", "--seeds", "3"])
+    assert table52_cmd.config_from_args(args).mc_modes == ("native",)
+
+
+def test_a_relative_fmu_is_given_to_the_workers_absolute(tmp_path, fmu_file, monkeypatch):
+    import shutil
+    from ngt_fullcar.commands.common import checked_fmu
+    shutil.copy(fmu_file, tmp_path / "mine.fmu")
+    monkeypatch.chdir(tmp_path)
+    assert checked_fmu("mine.fmu", skip_check=True) == str(tmp_path / "mine.fmu")
+
+
+def _edited_result(tmp_path, edit) -> Path:
+    d = json.loads((Path(__file__).parents[1] / "results" / "table_5_2.json").read_text())
+    edit(d)
+    return _write(tmp_path / "t.json", json.dumps(d))
+
+
+@pytest.mark.parametrize("edit, needle", [
+    (lambda d: d.pop("rows"), "rows is missing"),
+    (lambda d: d.pop("meta"), "meta is missing"),
+    (lambda d: d.__setitem__("rows", "x"), "rows is missing or not a JSON array"),
+    (lambda d: d.__setitem__("rows", [1, 2]), "every entry of rows"),
+    (lambda d: d.__setitem__("stats", []), "stats is missing or not a JSON object"),
+    (lambda d: d.__setitem__("kind", "other"), "holds a 'other' result"),
+    (lambda d: d.__setitem__("report_runs", [{"key": 5}]), "report_runs[0].key = 5"),
+    (lambda d: d.__setitem__("rows", [{"case": "x"}]), "KeyError: 'fda'"),
+    (lambda d: d["rows"][0].__setitem__("rms_acc_z_m_s2", "abc"), "lacks the layout"),
+])
+def test_report_of_an_edited_result_is_one_line_and_writes_nothing(tmp_path, edit, needle):
+    f = _edited_result(tmp_path, edit)
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "table_5_2.md").write_text("the earlier report")
+    one_line_error(cli("report", str(f), "--out", str(out), "--cache", str(tmp_path / "c")),
+                   needle)
+    assert sorted(p.name for p in out.iterdir()) == ["table_5_2.md"]
+    assert (out / "table_5_2.md").read_text() == "the earlier report"

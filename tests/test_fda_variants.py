@@ -297,8 +297,8 @@ def test_atan_sign_and_the_alpha_bound():
     assert CASE5.replace(alpha=1.5).alpha == 1.5
     with pytest.raises(ParameterError) as err:
         CASE5.replace(alpha=1.0)
-    assert str(err.value) == ("alpha = 1.0 is not allowed: must be a finite number > 1 (area "
-                              "ratio A/a of wide to narrow section)")
+    assert str(err.value) == ("alpha = 1.0 is not allowed: must be a number in (1, 100000] "
+                              "(area ratio A/a of wide to narrow section)")
 
 
 #: every check of FDAParams.validate: the change, and the one line it must give
@@ -322,7 +322,8 @@ VALIDATE_MESSAGES = [
     (dict(adaptive_gain=5.0), "adaptive_gain = 5.0 is not allowed: must be in [-4, 4]"),
     (dict(adaptive_gain=-4.5), "adaptive_gain = -4.5 is not allowed: must be in [-4, 4]"),
     (dict(alpha_min=200.0, alpha_max=150.0),
-     "alpha_min = 200.0, alpha_max = 150.0 are not allowed: must be 1 < alpha_min <= alpha_max"),
+     "alpha_min = 200.0, alpha_max = 150.0 are not allowed: must be 1 < alpha_min <= alpha_max "
+     "<= 100000"),
     (dict(variant="active", alpha=5.0), "alpha = 5.0 is not allowed for the active variant: "
      "must be in [alpha_min, alpha_max] = [10.0, 200.0]"),
     (dict(controller="skyhook"), "controller = 'skyhook' is not allowed for variant 'passive': "

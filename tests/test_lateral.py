@@ -16,6 +16,7 @@
 * the lateral comfort of a run against the linear model's frequency-domain rms.
 """
 
+import itertools
 import math
 
 import numpy as np
@@ -760,3 +761,123 @@ def test_linear_stability_scan_edges():
     r3 = linear_stability(veh, 1.5 * vc, 0.5 * vc)
     assert_allclose(r3.critical_speed, vc, rtol=1e-4)
     assert r3.least_damped["bogie"][0] != r3.least_damped["bogie"][0]      # nan: no bogie
+
+
+_FRESH = itertools.count()
+
+
+@pytest.mark.parametrize("symbolic", [True, False])
+@pytest.mark.parametrize("side", [1.0, -1.0])
+def test_connector_law_is_the_normal_force_of_the_contact(symbolic, side):
+    """The connector's spring law (symbolic, evaluated by Exudyn, or the Python callback)
+    against normal_force, the law checked above by virtual work and by central differences:
+    with the rail inputs (height w and its rate, lateral y_r and its rate) and the contact
+    damping, the connector's force is (0, 0, -(N - N0)) for the displacement d = (0, d_y,
+    d_z) and the rate d' of the wheel point relative to the rail point (axle level,
+    phi = psi = 0, so that d_y = Y and d_z = Z - z_rail), within 1e-9 of N - N0."""
+    import exudyn as exu
+    from types import SimpleNamespace
+    from ngt_fullcar.model.elements.wheelset_contact import _normal_law, normal_force
+    p, veh, e, q, qd, u = _contact_and_state()
+    w, wd, yr, ydr, _ = u
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    ctx = SimpleNamespace(symbolic=symbolic, mbs=mbs, b=SimpleNamespace(keep_alive=[]))
+    # symbolic variables are global to the process: fresh names for every call
+    tag = next(_FRESH)
+    names = [f"t_conn_{k}_{tag}" for k in ("w", "wd", "yr", "ydr")]
+    for n, v in zip(names, (w, wd, yr, ydr)):
+        exu.symbolic.variables.Add(n, v)
+        exu.symbolic.variables.Set(n, v)
+        mbs.variables[n] = v
+    law = _normal_law(ctx, e, side, *names)
+    dy, dz, vy, vz = 1.3e-3, -0.8e-3, 2.1e-2, -1.7e-2
+    args = (mbs, 0.0, 0, [0.0, dy, dz], [0.0, vy, vz], [0.0, 0.0, e.k], [0.0, 0.0, e.c],
+            [0.0, 0.0, 0.0])
+    f = law.Evaluate(*args) if symbolic else law(*args)
+    qq = np.zeros(7)
+    qq[1], qq[2], qq[6] = dy, dz + 0.4e-3, 0.4e-3      # a rail height of 0.4 mm
+    qqd = np.zeros(7)
+    qqd[1], qqd[2], qqd[6] = vy, vz + 0.3e-2, 0.3e-2
+    _, N = normal_force(e, side, qq, qqd, w, wd, yr, ydr, m=np)
+    assert_allclose(np.asarray(f, float), [0.0, 0.0, -(N - e.load)],
+                    atol=1e-9 * abs(N - e.load))
+    assert abs(N - e.load) > 1e3 and e.c > 0 and abs(yr) > 0    # every term is there
+
+
+def test_normal_force_at_large_angles():
+    """normal_force's damping part at large roll and yaw (0.3 and 0.4 rad, where cos phi
+    differs from 1 by 4.5 %): the rate of the axle point's height and lateral position by
+    a central difference of the point itself, R_x(phi) R_z(psi) (0, s b0, 0), within 1e-6."""
+    from ngt_fullcar.model.elements.wheelset_contact import normal_force
+    import dataclasses
+    p, veh, e, q, qd, u = _contact_and_state()
+    q = q.copy()
+    q[3], q[5] = 0.3, 0.4
+    w, wd, yr, ydr, _ = u
+    e0 = dataclasses.replace(e, c=0.0)
+    h = 1e-7
+    for side in (1.0, -1.0):
+        def spring(t):
+            return normal_force(e0, side, q + qd * t, qd, w + wd * t, wd, yr + ydr * t, ydr,
+                                m=np)[1]
+        rate = (spring(h) - spring(-h)) / (2 * h) / e.k
+        n_c = normal_force(e, side, q, qd, w, wd, yr, ydr, m=np)[1]
+        assert_allclose(n_c - spring(0.0), e.c * rate, rtol=1e-6)
+        point = _rot(q[3], 0.0, q[5]) @ np.array([0.0, side * e.b0, 0.0])
+        assert_allclose(point, [-side * e.b0 * math.sin(q[5]),
+                                side * e.b0 * math.cos(q[5]) * math.cos(q[3]),
+                                side * e.b0 * math.cos(q[5]) * math.sin(q[3])], rtol=1e-12)
+
+
+def test_no_spin_moment_without_the_spin_creep():
+    """With wheelrail.spin off the wheel law's moments are the virtual work of its forces
+    alone: no moment about the contact normal (within 1e-9 of the largest force)."""
+    from ngt_fullcar.model.elements.wheelset_contact import wheel_forces
+    p, veh, e, q, qd, u = _contact_and_state(spin=False)
+    x_ws, v = veh.body(e.wheelset).position[0], p.run.speed
+    for side in (1.0, -1.0):
+        f, N, fy = wheel_forces(e, side, v, x_ws, q, qd, *u, m=np)
+        F = np.array(f[:3])
+        Q = F @ _point_jacobian(np.array([q[3], 0.0, q[5]]), np.array([0.0, side * e.b0, -e.r0]))
+        assert_allclose(np.array(f[3:6]), Q, atol=1e-9 * np.abs(F).max())
+
+
+def test_centred_creep_from_tables_is_kalkers_at_the_static_load():
+    """The coefficients the car takes from contact tables (``centred_creep``): tables of a
+    cone whose ellipse was computed at 10 kN, read at the centred shift and scaled to
+    76.5 kN by Hertz's N^(1/3), give Kalker's f11, f22, f23, f33 and the ellipse of
+    ``wheelrail.creep_coefficients`` at 76.5 kN (an independent path: the ellipse solved
+    at that load), within 1e-9. Off-centre rows are spoiled, so that only the row of
+    y = 0 can give the answer."""
+    from ngt_fullcar.profiles.dynamic import cone_tables
+    from ngt_fullcar.vehicle.ngt import centred_creep
+    from ngt_fullcar.wheelrail import creep_coefficients
+    E, nu, r0, R, N = 2.1e11, 0.28, 0.46, 0.3, 76.5e3
+    tab = cone_tables(0.15, r0, 0.75, R, E, nu, load=1.0e4)
+    i0 = int(round(-tab.y0 / tab.dy))
+    for key in ("ah", "bh"):
+        spoiled = tab.wheel[key] * 1.7
+        spoiled[i0] = tab.wheel[key][i0]
+        tab.wheel[key] = spoiled
+    got = centred_creep(tab, N, E, nu)
+    ref = creep_coefficients(N, r0, R, E, nu)
+    assert_allclose([got.f11, got.f22, got.f23, got.f33],
+                    [ref.f11, ref.f22, ref.f23, ref.f33], rtol=1e-9)
+    assert_allclose([got.contact.a, got.contact.b, got.contact.p0],
+                    [ref.contact.a, ref.contact.b, ref.contact.p0], rtol=1e-9)
+
+
+def test_the_linear_model_sees_the_equivalent_cone_of_a_profile_contact():
+    """``ProfileContact.as_conical``: the conical contact of the same wheelset with the
+    equivalent conicity as its cone, and every other quantity (geometry, stiffness,
+    damping, load, Kalker's coefficients, spin) the profile contact's own."""
+    from ngt_fullcar.vehicle.elements.profile_contact import ProfileContact
+    pc = ProfileContact("contact_0", "ws1", "track0", ("rail_0l", "rail_0r"), "lateral_0",
+                        None, r0=0.451, b0=0.749, k=1.3e9, c=2.0e5, load=7.7e4, lam_e=0.173,
+                        f11=9.1e6, f22=8.2e6, f23=1.1e4, f33=2.2e3, spin=True)
+    wc = pc.as_conical()
+    assert (wc.name, wc.wheelset, wc.track, wc.inputs, wc.lateral) == \
+        ("contact_0", "ws1", "track0", ("rail_0l", "rail_0r"), "lateral_0")
+    assert (wc.lam, wc.r0, wc.b0, wc.k, wc.c, wc.load) == (0.173, 0.451, 0.749, 1.3e9, 2.0e5, 7.7e4)
+    assert (wc.f11, wc.f22, wc.f23, wc.f33, wc.spin) == (9.1e6, 8.2e6, 1.1e4, 2.2e3, True)

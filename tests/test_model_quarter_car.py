@@ -243,8 +243,9 @@ def test_scenario_writes_tables(tmp_path):
 
 def test_cli_run_json(tmp_path, capsys):
     out = tmp_path / "q.json"
-    rc = main(["quarter", "--car", "mb1", "--fda", "mb1-alpha100", "--duration-s", "3",
-               "--eval-start-s", "1", "--compare", "--json", str(out)])
+    rc = main(["quarter", "--car", "mb1", "--preset", "mb1-alpha100", "--duration-s", "3",
+               "--eval-start-s", "1", "--compare", "--out", str(tmp_path)])
+    out = tmp_path / "quarter.json"
     assert rc == 0
     data = json.loads(out.read_text())
     assert data["run"]["k_pi_N_m"] == 21500
@@ -254,7 +255,7 @@ def test_cli_run_json(tmp_path, capsys):
 
 @pytest.mark.parametrize("argv,needle", [
     (["quarter", "--car", "bus"], "car = 'bus'"),
-    (["quarter", "--fda", "nope"], "fda preset = 'nope'"),
+    (["quarter", "--preset", "nope"], "fda preset = 'nope'"),
     (["quarter", "--excitation", "rough"], "excitation = 'rough'"),
     (["quarter", "--contact", "glue"], "contact = 'glue'"),
     (["quarter", "--duration-s", "-1"], "duration"),

@@ -4,6 +4,7 @@ ranges, strict types, TOML files."""
 import math
 
 import pytest
+from numpy.testing import assert_allclose
 
 from ngt_fullcar import reference
 from ngt_fullcar.errors import ParameterError
@@ -115,3 +116,16 @@ def test_bad_toml_files_are_one_line_errors(tmp_path, content, needle):
 
 def test_speed_default_is_440_kmh():
     assert math.isclose(RunSettings().speed * 3.6, reference.SPEED_KMH, rel_tol=1e-15)
+
+
+def test_bogie_inertias_are_the_box_formula_in_decimals():
+    """The bogie frame's inertias, written as exact decimals, are m (a^2 + b^2) / 12 of a
+    5388 kg frame of 3.4 x 2.2 x 0.6 m (the stated assumption), within 1e-15."""
+    from ngt_fullcar.parameters import LateralParams, VehicleParams
+    m = 2 * 2694.0
+    v, lt = VehicleParams(), LateralParams()
+    assert_allclose([v.i_bogie_roll, v.i_bogie_pitch, lt.i_bogie_yaw],
+                    [m * (2.2 ** 2 + 0.6 ** 2) / 12, m * (3.4 ** 2 + 0.6 ** 2) / 12,
+                     m * (3.4 ** 2 + 2.2 ** 2) / 12], rtol=1e-15)
+    assert (repr(v.i_bogie_roll), repr(v.i_bogie_pitch), repr(lt.i_bogie_yaw)) == \
+        ("2334.8", "5352.08", "7363.6"), "no float noise in summary.json"

@@ -64,10 +64,19 @@ def tiny_report(tmp_path_factory):
     cfg = table52.Table52Config(params=ModelParams.from_dict({"run": {"duration": 6.0}}), seeds=2)
     runner = Runner(tmp / "cache", jobs=2, progress=False)
     res = table52.compute(cfg, runner)
-    figures = {}
+    figures, legends_over_bars = {}, {}
     orig = plots.save
 
     def recording_save(fig, path, command=""):
+        fig.canvas.draw()      # the legends' and bars' places on the canvas
+        for ax in fig.axes:
+            leg = ax.get_legend()
+            if leg is not None and ax.patches:
+                # bars overlapped, and whether the legend lies inside the axes at all
+                box = leg.get_window_extent()
+                legends_over_bars[Path(path).name] = (
+                    sum(box.overlaps(b.get_window_extent()) for b in ax.patches),
+                    box.overlaps(ax.get_window_extent()))
         figures[Path(path).name] = [(ax.get_title(), ax.get_xlabel(), ax.get_ylabel(),
                                      [ln.get_xydata() for ln in ax.get_lines()],
                                      [p.get_height() for p in ax.patches],
@@ -80,12 +89,20 @@ def tiny_report(tmp_path_factory):
         render_t52.write(res, tmp / "out", lambda k: runner.cache.load(k, True))
     finally:
         plots.save = orig
+    figures["legends over bars"] = legends_over_bars
     return tmp / "out" / "report", figures, res
 
 
 @pytest.mark.slow
 def test_every_figure_of_the_report_carries_data(tiny_report):
     out, figures, res = tiny_report
+    figures = dict(figures)
+    # no legend lies over a bar (the reduction chart's legend once covered case 2)
+    over = figures.pop("legends over bars")
+    assert all(n == 0 for n, _ in over.values()), over
+    # the reduction chart's legend once covered the case 2 bars: it now stands below the
+    # axes, where no bar can be, whatever the numbers
+    assert over["reductions.png"] == (0, False)
     pngs = {p.name for p in out.glob("*.png")}
     assert pngs == set(figures)
     # one section per run with the same figures: the baseline's too
@@ -114,6 +131,13 @@ def test_report_reads_like_an_engineer_wrote_it(tiny_report):
     assert "122.22222" not in page and "2334.8000000000006" not in page
     assert re.search(r"<td[^>]*>speed</td><td[^>]*>440.0</td><td[^>]*>km/h</td>", page)
     assert not re.search(r"\d\.\d{7,}", page), "a number with too many digits"
+    # the seed column says when a row has fewer seeds than its header (the FMU: one)
+    fmu_row = re.search(r"<tr><td[^>]*>case2</td><td[^>]*>fmu</td>.*?</tr>", page, re.S).group(0)
+    assert fmu_row.count("(1 seed)") == 1 and "(2 seeds)" not in page
+    native_row = re.search(r"<tr><td[^>]*>case2</td><td[^>]*>native</td>.*?</tr>", page, re.S)
+    assert "seed)" not in native_row.group(0)
+    # every table scrolls sideways within the page when it is wider than it
+    assert page.count("<table>") == page.count('<div class="scroll"><table>') > 3
 
 
 @pytest.mark.slow

@@ -30,7 +30,10 @@ def test_summary_and_series_round_trip(tmp_path, short_params):
     for k, v in r.series.items():
         assert_allclose(back.series[k], v, rtol=0, atol=0, err_msg=k)
     # the spec in the summary rebuilds the run
-    assert RunSpec.from_dict(r.summary["spec"]).key() == r.summary["key"]
+    # the summary says exactly what ran: its spec and parameters give its key back
+    assert RunSpec.from_dict({**r.summary["spec"], "params": r.summary["params"]}).key() \
+        == r.summary["key"]
+    assert "params" not in r.summary["spec"], "the parameters are written once"
 
 
 def test_rms_in_the_summary_is_the_rms_of_the_series(short_params):

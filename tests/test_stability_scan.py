@@ -123,6 +123,20 @@ def test_small_instability_at_the_bottom_and_slow_modes(monkeypatch):
     assert stable.to_dict()["critical_speed_kmh"] is None
 
 
+@pytest.mark.parametrize("real", [0.5, 0.0])
+def test_unstable_over_the_whole_scan(monkeypatch, real):
+    """A real part of +0.5 1/s (below 1) or exactly 0 (neutral counts as unstable, the
+    test is Re >= 0) at every speed: one range from the lowest speed, open at the top,
+    and the critical speed is the lowest one. No crossing is there to set the range's
+    start: only the scan's first point does."""
+    v_min = 20 / KMH
+    monkeypatch.setattr(S, "eigen", _fake(lambda v: real))
+    r = S.linear_stability(None, 300 / KMH, v_min, n=4)
+    assert r.unstable_ranges == [(v_min, None)]
+    assert r.critical_speed == v_min
+    assert r.to_dict()["unstable_ranges_kmh"] == [[pytest.approx(20.0, rel=1e-12), None]]
+
+
 def test_eigen_of_the_3d_car_labels_its_modes():
     """The 3-D car at 100 km/h: every eigenvalue has a mode shape and a label; the kinetic
     energy shares of a mode add up to 1 over the body kinds and the track; the slowest

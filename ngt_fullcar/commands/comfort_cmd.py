@@ -9,7 +9,7 @@ import numpy as np
 
 from ..comfort import comfort_summary
 from ..errors import ParameterError, UserError
-from ..io import atomic_write_json, read_csv_columns, uniform_rate
+from ..io import atomic_write_json, check_output_file, read_csv_columns, uniform_rate
 
 HELP = """\
 Ride comfort of floor accelerations [m/s^2] stored as columns of a CSV file
@@ -61,6 +61,8 @@ def run(args) -> int:
         cols = [c.strip() for c in args.columns.split(",") if c.strip()]
         if not cols:
             raise UserError("--columns is empty")
+    if args.json is not None:   # checked before the file is read
+        check_output_file(args.json, "--json")
     t, data = read_csv_columns(args.file, args.time_column, cols)
     fs = uniform_rate(t, args.time_column)
     results = {}

@@ -170,7 +170,21 @@ def _default_orifice(case, toml: dict | None, flags: dict) -> None:
 def spec_from_args(args, case="baseline", fda_mode: str = "native", fmu=None,
                    toml: dict | None = None) -> RunSpec:
     """defaults (or the ``--vehicle`` preset) -> ``--params`` (or ``toml``, tables already
-    read) -> flags, for one case; a 3-D-only flag with the vertical model is refused."""
+    read) -> flags, for one case; a 3-D-only flag with the vertical model is refused.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line (``--vehicle``, ``--params`` and the parameter flags).
+    case : str or int
+        ``baseline`` or 1..5: the FDA defaults to that case's Table 5.1 preset.
+    fda_mode : {"native", "fmu"}
+        How the FDA is modelled; ignored for the baseline.
+    fmu : str or Path, optional
+        FMU file for ``fda_mode="fmu"``.
+    toml : dict, optional
+        Tables already read from a parameter file; None: read from ``--params``.
+    """
     base = None
     if getattr(args, "vehicle", None):
         vp, lp = VEHICLES[args.vehicle]
@@ -256,7 +270,8 @@ def checked_fmu(path, skip_check: bool = False) -> str | None:
     check_fmu(path)
     if not skip_check:
         first_use_check(path)
-    return str(path)
+    # absolute: a worker (a Dask worker in another working folder) finds the same file
+    return str(Path(path).resolve())
 
 
 def add_fmu_options(p) -> None:

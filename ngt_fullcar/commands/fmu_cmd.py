@@ -11,6 +11,7 @@ from fmpy.validation import validate_fmu
 from ..errors import UserError
 from ..fda import PRESETS
 from ..fmu_archive import FmuArchive
+from ..io import check_output_file
 from ..fmu_build import build_fmu, default_fmu_path, fmu_path, is_stale, read_build_info
 from ..model.fda_fmu import STANDARD_HARMONIC, check_fmu, reference_check
 
@@ -59,6 +60,8 @@ def run_build(args) -> int:
     out = args.out
     if out is not None and out.suffix != ".fmu":
         raise UserError(f"--out {str(out)!r} must end in .fmu")
+    if out is not None:
+        check_output_file(out, "--out")
     if args.force:
         path = build_fmu(out)
         what = "built"
@@ -73,9 +76,42 @@ def run_build(args) -> int:
     return 0
 
 
+#: the bounds of the harmonic test's options: [A] a step from 1 us to 10 ms (the test's
+#: 2 Hz motion needs at least 50 points per period), at most 60 s and 2e6 steps (about
+#: a minute of FMU calls per FDA), a tolerance in (0, 1]
+DT_RANGE = (1e-6, 1e-2)
+MAX_DURATION_S = 60.0
+MAX_STEPS = 2_000_000
+
+
+def check_test_range(dt: float, duration: float, tol: float) -> None:
+    """One line naming the option, before any FMU is loaded.
+
+    Parameters
+    ----------
+    dt : float
+        Step of the harmonic test (``--dt``) [s], in ``DT_RANGE``.
+    duration : float
+        Length of the test (``--duration-s``) [s], in (0, ``MAX_DURATION_S``], with
+        2 to ``MAX_STEPS`` steps.
+    tol : float
+        Largest accepted relative error (``--tol``) [-], in (0, 1].
+    """
+    if not (DT_RANGE[0] <= dt <= DT_RANGE[1]):
+        raise UserError(f"--dt = {dt:g} is not allowed: must be in [{DT_RANGE[0]:g}, "
+                        f"{DT_RANGE[1]:g}] s")
+    if not (0 < duration <= MAX_DURATION_S):
+        raise UserError(f"--duration-s = {duration:g} is not allowed: must be in (0, "
+                        f"{MAX_DURATION_S:g}] s")
+    if not (2 <= duration / dt <= MAX_STEPS):
+        raise UserError(f"--duration-s / --dt = {duration / dt:.3g} steps is not allowed: "
+                        f"must be in [2, {MAX_STEPS:.0e}]")
+    if not (0 < tol <= 1):
+        raise UserError(f"--tol = {tol:g} is not allowed: must be in (0, 1]")
+
+
 def run_check(args) -> int:
-    if not (args.dt > 0 and args.duration_s > 0 and args.tol > 0):
-        raise UserError("--dt, --duration-s and --tol must be > 0")
+    check_test_range(args.dt, args.duration_s, args.tol)
     if args.path is None:
         path = fmu_path()
     else:

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 from dataclasses import replace
 from pathlib import Path
 
 from ..errors import UserError
-from ..io import atomic_write_json
+from ..io import atomic_write_json, check_output_file
 from ..model.quarter_car import CARS, resolve_fda
 from ..paramtools import check_choice
 from ..render import quarter_car as render
@@ -30,10 +31,13 @@ German "low" as published, 3-25 m (road: as printed); "published-long" - German
 "low", 3-150 m. Road 54 km/h, rail 120 km/h, 50 s, evaluation from 10 s.
 
 examples:
-  ngt-fullcar quarter --car ngt --fda ngt-quarter --compare
-  ngt-fullcar quarter --car mb1 --fda mb1-alpha100 --seed 3 --json out/mb1.json
-  ngt-fullcar quarter --car road --fda none --excitation published-short
-  ngt-fullcar quarter tables --seeds 10 --workers 2
+  ngt-fullcar quarter --car ngt --preset ngt-quarter --compare
+  ngt-fullcar quarter --car mb1 --preset mb1-alpha100 --seed 3 --out out/mb1
+  ngt-fullcar quarter --car road --preset none --excitation published-short
+  ngt-fullcar quarter tables --seeds 10 --jobs 2
+
+The spellings --fda PRESET, --workers, --out-dir and --json FILE of earlier versions
+still work for this release, with a warning.
 """
 
 
@@ -43,9 +47,11 @@ def register(sub) -> None:
     p.add_argument("action", nargs="?", default="run", choices=("run", "tables"),
                    help="run: one simulation (default); tables: the full scenario")
     p.add_argument("--car", default="ngt", help="road, mb1 or ngt (default ngt)")
-    p.add_argument("--fda", default="default", metavar="PRESET",
+    p.add_argument("--preset", default="default", metavar="PRESET",
                    help="none, default (the study's FDA of that car: road-car, mb1-alpha50, "
                         "ngt-quarter) or any preset of ngt_fullcar.fda.PRESETS (default: default)")
+    p.add_argument("--fda", dest="preset", action=_Deprecated, new="--preset",
+                   help=argparse.SUPPRESS)
     p.add_argument("--duration-s", type=float, default=50.0, help="simulated time [s] (default 50)")
     p.add_argument("--seed", type=int, default=1, help="irregularity seed (default 1)")
     p.add_argument("--step-s", type=float, default=1e-3, help="time step [s] (default 1e-3)")
@@ -56,25 +62,46 @@ def register(sub) -> None:
     p.add_argument("--contact", default="rigid", help="rail cars: rigid or spring (default rigid)")
     p.add_argument("--compare", action="store_true",
                    help="also run the conventional car (same seed) and print the change")
-    p.add_argument("--json", default=None, metavar="FILE", help="write the result as JSON (atomic)")
+    p.add_argument("--out", default=None, metavar="DIR",
+                   help="run: write DIR/quarter.json (atomic); tables: the output folder "
+                        "(default results)")
+    p.add_argument("--json", dest="json", default=None, action=_Deprecated, new="--out DIR",
+                   help=argparse.SUPPRESS)
     p.add_argument("--python-callbacks", action="store_true",
                    help="Python user functions instead of symbolic (C++) ones: slow, for debugging")
     p.add_argument("--seeds", type=int, default=10, help="tables: number of seeds 1..N (default 10)")
-    p.add_argument("--workers", type=int, default=min(2, os.cpu_count() or 1),
-                   help="tables: parallel processes (default 2)")
-    p.add_argument("--out-dir", default="results", help="tables: output folder (default results)")
+    p.add_argument("--jobs", type=int, default=min(2, os.cpu_count() or 1),
+                   help="tables: parallel processes (default: 2, or 1 on one core)")
+    p.add_argument("--workers", dest="jobs", type=int, action=_Deprecated, new="--jobs",
+                   help=argparse.SUPPRESS)
+    p.add_argument("--out-dir", dest="out", action=_Deprecated, new="--out",
+                   help=argparse.SUPPRESS)
     p.set_defaults(func=main)
+
+
+class _Deprecated(argparse.Action):
+    """An earlier spelling of an option: it still sets the option, with a warning."""
+
+    def __init__(self, option_strings, dest, new: str, **kw):
+        self.new = new
+        super().__init__(option_strings, dest, **kw)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(f"ngt-fullcar quarter: warning: {option_string} is deprecated, use {self.new}",
+              file=sys.stderr)
+        setattr(namespace, self.dest, values)
 
 
 def main(args) -> int:
     if args.action == "tables":
         if args.seeds < 1:
             raise UserError(f"--seeds {args.seeds} is not allowed: must be >= 1")
-        if args.workers < 1:
-            raise UserError(f"--workers {args.workers} is not allowed: must be >= 1")
-        out = check_writable(args.out_dir, "--out-dir")
+        if args.jobs < 1:
+            raise UserError(f"--jobs {args.jobs} is not allowed: must be >= 1")
+        out_dir = args.out or "results"
+        out = check_writable(out_dir, "--out")
         result = study.compute(seeds=tuple(range(1, args.seeds + 1)), duration=args.duration_s,
-                               step=args.step_s, contact=args.contact, workers=args.workers,
+                               step=args.step_s, contact=args.contact, workers=args.jobs,
                                command=command_line())
         render.write(result, out)
         doc = result.to_dict()
@@ -84,14 +111,18 @@ def main(args) -> int:
                 print(f"{car:5s} {r['variant']:13s} rms acc {r['rms_acc_m_s2']:.4f} m/s^2"
                       + (f" ({ch:+.2f} %, study {r['study_change_acc_pct']:+.1f} %)" if ch is not None else "")
                       + f", rms force {r['rms_force_N']:.1f} N")
-        print(f"-> {args.out_dir}/quarter_car_tables.md, .json ({result.meta['wall_time_s']:.0f} s)")
+        print(f"-> {out_dir}/quarter_car_tables.md, .json ({result.meta['wall_time_s']:.0f} s)")
         return 0
 
     car = str(args.car).strip().lower()
     check_choice("car", car, CARS)
-    fda = resolve_fda(car, args.fda)
+    fda = resolve_fda(car, args.preset)
     exc = study.excitation(car, args.excitation)
-    fda_name = None if fda is None else (args.fda if args.fda != "default" else study.VARIANTS[car][0])
+    # the output is checked before the run: a folder that cannot take it fails at once
+    json_out = check_output_file(args.json, "--json") if args.json else (
+        check_output_file(Path(args.out) / "quarter.json", "--out") if args.out else None)
+    fda_name = None if fda is None else (args.preset if args.preset != "default"
+                                         else study.VARIANTS[car][0])
     run = study.QuarterRun(car, fda_name, args.duration_s, args.seed, args.step_s,
                            eval_start=args.eval_start_s, contact=args.contact,
                            symbolic=not args.python_callbacks, excitation=exc)
@@ -114,8 +145,7 @@ def main(args) -> int:
               f"rms force {base['rms_force_N']:.1f} N (std {base['std_force_N']:.1f} N)")
         out["baseline"] = base
         out["change_acc_pct"] = ch
-    if args.json:
-        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
-        atomic_write_json(args.json, out)
-        print(f"  -> {args.json}")
+    if json_out is not None:
+        atomic_write_json(json_out, out)
+        print(f"  -> {json_out}")
     return 0

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from ..errors import UserError
 from ..render import parameter_sweep as render
 from ..runner import Runner, check_writable
 from ..studies import parameter_sweep as study
@@ -49,6 +50,8 @@ def register(sub) -> None:
 
 def main(args) -> int:
     spec = spec_from_args(args, args.case, args.fda, checked_fmu(args.fmu, args.skip_fmu_check) if args.fda == "fmu" else None)
+    if args.max_runs < 1:
+        raise UserError(f"--max-runs = {args.max_runs} is not allowed: must be an integer >= 1")
     name, values = parse_set(args.spec, args.max_runs)
     runner = Runner(args.cache, args.jobs, args.scheduler)
     runner.check()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from ..errors import UserError
 from ..render import table52 as render
 from ..runner import Runner, check_writable
 from ..studies import table52 as study
@@ -50,9 +51,10 @@ def register(sub) -> None:
                    help="seed of the table row (default 1)")
     p.add_argument("--modes", default="native,fmu",
                    help="FDA implementations, comma separated: native, fmu (default both)")
-    p.add_argument("--mc-modes", default="native",
-                   help="FDA implementations for the seeds after the first (default native; "
-                        "'all' runs every --modes entry for every seed)")
+    p.add_argument("--mc-modes", default=None,
+                   help="FDA implementations for the seeds after the first (default native, "
+                        "or the first of --modes without native; 'all' runs every --modes "
+                        "entry for every seed)")
     p.add_argument("--quick", action="store_true",
                    help="1 seed, 20 s, native only: checks the whole chain in about a minute")
     add_fmu_options(p)
@@ -71,11 +73,18 @@ def config_from_args(args) -> study.Table52Config:
         args.seeds, args.modes, args.mc_modes = 1, "native", "native"
         if args.duration_s is None:
             args.duration_s = 20.0
+    if args.seed is not None and not 0 <= args.seed < 2 ** 32:
+        raise UserError(f"--first-seed = {args.seed} is not allowed: must be an integer in "
+                        "[0, 2^32)")
     toml = toml_from_args(args) or {}
     # the [fda] table changes every design; the common parameters come from the rest
     spec = spec_from_args(args, "baseline", toml={k: v for k, v in toml.items() if k != "fda"})
     modes = tuple(m.strip() for m in args.modes.split(",") if m.strip())
-    mc = None if args.mc_modes == "all" else tuple(m.strip() for m in args.mc_modes.split(",") if m.strip())
+    if args.mc_modes is None:   # native where it runs, else what --modes gives
+        mc = ("native",) if "native" in modes else modes[:1]
+    else:
+        mc = None if args.mc_modes == "all" else tuple(m.strip() for m in args.mc_modes.split(",")
+                                                       if m.strip())
     fmu = checked_fmu(args.fmu, args.skip_fmu_check) if "fmu" in modes else None
     cfg = study.Table52Config(params=spec.params, fda_overrides=toml.get("fda"), seeds=args.seeds,
                               modes=modes, mc_modes=mc, fmu=fmu, command=command_line())
@@ -92,7 +101,7 @@ def main(args) -> int:
     stem = study.stem_for(cfg.params)
     flex = stem != "table_5_2"
     render.write(result, out, None if args.no_report else
-                 (lambda key: runner.cache.load(key, True)), stem=stem,
+                 runner.stored, stem=stem,
                  title="Table 5.2 with the flexible car body" if flex else "Table 5.2 reproduced")
     for r in result["rows"]:
         st = result["stats"].get(f"{r['case']}/{r['fda']}", {})

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import ParameterError, UserError
-from ..io import atomic_write_text
+from ..io import atomic_write_text, check_output_file
 from ..parameters import LAYOUT_NAMES, PSD_NAMES, TrackParams
 from ..paramtools import check_positive
 from ..render.track import track_figure
@@ -74,8 +74,21 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
+#: the longest profile the command writes [m]; [A] 1000 km: 1e7 points at dx = 0.1 m,
+#: about 0.5 GB of arrays while it is synthesized
+MAX_LENGTH_M = 1e6
+#: the most points of a profile the command writes (1000 km at 0.1 m)
+MAX_POINTS = 1e7
+
+
 def _profiles(args, track: TrackParams):
     check_positive("--length-m", args.length_m)
+    if args.length_m > MAX_LENGTH_M:
+        raise UserError(f"--length-m = {args.length_m:g} is not allowed: must be <= "
+                        f"{MAX_LENGTH_M:g} m")
+    if args.length_m / track.dx > MAX_POINTS:
+        raise UserError(f"--length-m / --dx-m = {args.length_m / track.dx:.3g} points is not "
+                        f"allowed: must be <= {MAX_POINTS:.0e}")
     n = int(math.floor(args.length_m / track.dx + 1e-9)) + 1
     period = max(SYNTHESIS_LENGTH, n * track.dx)
     irr = rail_irregularities(track, args.seed, period)
@@ -102,6 +115,11 @@ def run(args) -> int:
         raise UserError(msg) from None
     if args.seed < 0:
         raise UserError(f"--seed = {args.seed} is not allowed: must be an integer >= 0")
+    # the outputs are checked before anything is synthesized
+    if args.out is not None:
+        check_output_file(args.out, "--out")
+    if args.plot is not None:
+        check_output_file(args.plot, "--plot")
     lay = get_layout(args.layout) if args.layout else None
     if lay is not None and args.out is None and args.plot is None:
         print(lay.format_table())

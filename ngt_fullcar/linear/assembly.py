@@ -273,6 +273,23 @@ def rail_quarter_car_track(car: RailQuarterCar, fda: FDAParams | None = None, *,
 
     DOFs: those of ``rail_quarter_car`` (``placement`` as there), then
     ``z_s`` (spring contact only) and ``z_bal``.
+
+    Parameters
+    ----------
+    car : RailQuarterCar
+        The quarter car.
+    fda : FDAParams, optional
+        The FDA (None: none).
+    track : TrackModelParams, optional
+        The track model B parameters (default ``TrackModelParams()``).
+    k_contact : float, optional
+        Contact stiffness per wheel [N/m] (None: rigid contact).
+    c_contact : float
+        Contact damping per wheel [N s/m] (spring contact only).
+    c_fda : float or callable
+        Linear FDA damping [N s/m].
+    placement : str
+        "secondary" (default) or "primary", as in ``rail_quarter_car``.
     """
     track = track or TrackModelParams()
     k_spring = 2 * (ContactParams().k_contact if k_contact is None else k_contact)

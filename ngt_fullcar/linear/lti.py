@@ -112,8 +112,19 @@ class LinearSystem:
         Parameters
         ----------
         M, C, K : (n, n) array-like
-        B_u : (n,) or (n, n_in) array-like, generalized force per input
-        B_v : same shape, per input velocity (default zero)
+            Mass, damping and stiffness matrices (SI).
+        B_u : (n,) or (n, n_in) array-like
+            Generalized force per input.
+        B_v : array-like, optional
+            The same shape, per input velocity (default zero).
+        dof_names : list of str, optional
+            The DOF names, also the DOF groups and output names (default ``q0``, ``q1``, ...).
+        D_fda : (n, n) array-like, optional
+            Unit damping pattern of the FDAs (default zero).
+        c_fda : float or callable
+            The FDAs' linear damping [N s/m], constant or a function of omega [rad/s].
+        name : str
+            The system's name.
         """
         M, C, K = (np.atleast_2d(np.asarray(A, float)) for A in (M, C, K))
         n = M.shape[0]
@@ -153,6 +164,19 @@ def eliminate_dof(sysm: LinearSystem, dof: str, master: str, input_index: int,
 
     With x = T q + e u: M_r = T^T M T (also C, K, D_fda), and the input terms
     T^T [(B_u - K e) + j w (B_v - C e) - w^2 (B_a - M e)].
+
+    Parameters
+    ----------
+    sysm : LinearSystem
+        The system (the FDA must not act on ``dof``).
+    dof : str
+        The DOF removed (also its output).
+    master : str
+        The DOF it follows.
+    input_index : int
+        The index of the input u in the constraint.
+    coeff : float
+        The factor of that input.
     """
     i, j = sysm.dof(dof), sysm.dof(master)
     n, n_in = sysm.n, len(sysm.input_names)
@@ -359,7 +383,20 @@ def outputs_response(sysm: LinearSystem, omega, outputs: Sequence[str | Output],
     """Transfer from each input to several outputs at once, (n_omega, n_out, n_in) complex.
 
     The same as ``output_response`` per output, as one batched product with the
-    frequency response (``H``: a precomputed ``frequency_response``, else computed).
+    frequency response.
+
+    Parameters
+    ----------
+    sysm : LinearSystem
+        The system.
+    omega : array-like
+        Angular frequencies [rad/s].
+    outputs : sequence of str or Output
+        Names of outputs of ``sysm``, or ``Output`` rows.
+    kind : str
+        "displacement", "velocity" or "acceleration": multiplies by (j w)^0, ^1 or ^2.
+    H : array, optional
+        A precomputed ``frequency_response`` on ``omega`` (None: computed).
     """
     os_ = [sysm.outputs[o] if isinstance(o, str) else o for o in outputs]
     w = np.atleast_1d(np.asarray(omega, float))
@@ -375,8 +412,18 @@ def output_response(sysm: LinearSystem, omega, output: str | Output,
                     kind: str = "displacement", H: np.ndarray | None = None) -> np.ndarray:
     """Transfer from each input to one output, (n_omega, n_in) complex.
 
-    ``kind`` multiplies by (j w)^p: "displacement" p=0, "velocity" 1, "acceleration" 2.
-    ``H`` can pass a precomputed ``frequency_response``.
+    Parameters
+    ----------
+    sysm : LinearSystem
+        The system.
+    omega : array-like
+        Angular frequencies [rad/s].
+    output : str or Output
+        The name of an output of ``sysm``, or an ``Output``.
+    kind : str
+        Multiplies by (j w)^p: "displacement" p=0, "velocity" 1, "acceleration" 2.
+    H : array, optional
+        A precomputed ``frequency_response`` on ``omega`` (None: computed).
     """
     return outputs_response(sysm, omega, [output], kind, H)[:, 0, :]
 
@@ -400,7 +447,17 @@ def state_space(sysm: LinearSystem, c_fda: float | None = None) -> tuple[np.ndar
     return A, B
 
 def zoh(A: np.ndarray, B: np.ndarray, h: float) -> tuple[np.ndarray, np.ndarray]:
-    """Exact discretization for inputs held over each step: x_{k+1} = Ad x_k + Bd u_k."""
+    """Exact discretization for inputs held over each step: x_{k+1} = Ad x_k + Bd u_k.
+
+    Parameters
+    ----------
+    A : (n, n) array
+        The continuous state matrix.
+    B : (n, m) array
+        The continuous input matrix.
+    h : float
+        The time step [s].
+    """
     n, m = B.shape
     big = np.zeros((n + m, n + m))
     big[:n, :n], big[:n, n:] = A, B

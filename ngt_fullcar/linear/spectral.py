@@ -35,6 +35,19 @@ def profile_inputs(sysm: LinearSystem, omega, speed: float, excitation: str = "v
     left/right rail (input_side +1 / -1). Quarter cars have input_side 0, so
     they see no crosslevel. An alignment (lateral) profile y_a(s) [m] reaches the
     lateral track inputs of the car in 3-D (``input_kind`` "y").
+
+    Parameters
+    ----------
+    sysm : LinearSystem
+        The system (its ``input_x``, ``input_side`` and input kinds are used).
+    omega : float or array-like
+        Angular frequencies [rad/s].
+    speed : float
+        The vehicle speed [m/s].
+    excitation : str
+        "vertical", "crosslevel" or "lateral".
+    half_gauge : float
+        Half the gauge h [m] for the crosslevel.
     """
     w = np.atleast_1d(np.asarray(omega, float))
     phase = np.exp(1j * w[:, None] * sysm.input_x[None] / speed)
@@ -53,8 +66,26 @@ def profile_transfer(sysm: LinearSystem, omega, speed: float, outputs: str | Seq
     """Transfer from a track profile (vertical [m] or crosslevel [rad]) to outputs.
 
     Includes the wheelbase time delays. Returns (n_omega,) for one output name,
-    (n_omega, n_outputs) for a sequence. ``H``: a precomputed ``frequency_response``
-    on ``omega``.
+    (n_omega, n_outputs) for a sequence.
+
+    Parameters
+    ----------
+    sysm : LinearSystem
+        The system.
+    omega : float or array-like
+        Angular frequencies [rad/s].
+    speed : float
+        The vehicle speed [m/s].
+    outputs : str or sequence of str
+        One output name or several.
+    kind : str
+        "displacement", "velocity" or "acceleration".
+    excitation : str
+        "vertical", "crosslevel" or "lateral" (as in ``profile_inputs``).
+    half_gauge : float
+        Half the gauge [m] for the crosslevel.
+    H : array, optional
+        A precomputed ``frequency_response`` on ``omega`` (None: computed).
     """
     single = isinstance(outputs, str)
     names = [outputs] if single else list(outputs)
@@ -73,8 +104,12 @@ def equivalent_damping(fda: FDAParams, omega, amplitude):
 
     Parameters
     ----------
-    omega : angular frequency [rad/s]
-    amplitude : amplitude X of z_pi - z_c [m]
+    fda : FDAParams
+        The FDA (its quadratic coefficient ``C_q`` is used).
+    omega : float or array-like
+        Angular frequency [rad/s].
+    amplitude : float or array-like
+        Amplitude X of z_pi - z_c [m].
     """
     return 8.0 / (3.0 * np.pi) * fda.C_q * np.asarray(omega, float) * np.asarray(amplitude, float)
 
@@ -110,11 +145,16 @@ def quasi_linear_harmonic(sysm: LinearSystem, omega: float, input_amplitude,
 
     Parameters
     ----------
-    sysm : LinearSystem with ``fda`` set (e.g. ``rail_quarter_car_track``)
-    omega : excitation angular frequency [rad/s]
+    sysm : LinearSystem
+        A system with ``fda`` set (e.g. ``rail_quarter_car_track``).
+    omega : float
+        Excitation angular frequency [rad/s].
     input_amplitude : float or (n_in,) complex
         Amplitude of the rail input u [m] (complex for phased multi-input).
-    rel_output : output giving z_pi - z_c
+    rel_output : str
+        The output giving z_pi - z_c.
+    rtol : float
+        Relative tolerance of Brent's method on X.
     """
     if sysm.fda is None:
         raise ValueError("the system has no FDA")
@@ -209,10 +249,23 @@ def band_variances(sysm: LinearSystem, outputs: dict, psds: dict, speed: float,
 
     Parameters
     ----------
-    outputs : dict name -> kind ("displacement", "velocity", "acceleration")
-    psds : dict excitation ("vertical", "crosslevel") -> one-sided spatial PSD callable
-        (or None: that excitation is left out)
-    H : a precomputed ``frequency_response`` on that grid (w = speed * Omega)
+    sysm : LinearSystem
+        The system.
+    outputs : dict
+        Output name -> kind ("displacement", "velocity", "acceleration").
+    psds : dict
+        Excitation ("vertical", "crosslevel") -> one-sided spatial PSD callable
+        (or None: that excitation is left out).
+    speed : float
+        The vehicle speed [m/s].
+    lambda_min, lambda_max : float
+        The wavelength band [m].
+    n : int
+        Grid points.
+    half_gauge : float
+        Half the gauge [m] for the crosslevel.
+    H : array, optional
+        A precomputed ``frequency_response`` on that grid (w = speed * Omega).
 
     Returns
     -------
@@ -244,7 +297,30 @@ def fullcar_floor_rms(sysm: LinearSystem, psd_vertical, psd_crosslevel, speed: f
     """Frequency-domain rms of floor outputs for vertical + crosslevel irregularities.
 
     Returns {output: {"vertical": rms, "crosslevel": rms, "total": rms}} in m/s^2
-    (for kind="acceleration"). ``H`` as in ``band_variances``.
+    (for kind="acceleration").
+
+    Parameters
+    ----------
+    sysm : LinearSystem
+        The full car.
+    psd_vertical : callable
+        One-sided spatial PSD of the vertical profile, Omega [rad/m] -> [m^2/(rad/m)].
+    psd_crosslevel : callable or None
+        One-sided spatial PSD of the crosslevel [rad^2/(rad/m)] (None: left out).
+    speed : float
+        The vehicle speed [m/s].
+    lambda_min, lambda_max : float
+        The wavelength band [m].
+    n : int
+        Grid points.
+    outputs : sequence of str
+        The output names.
+    kind : str
+        "displacement", "velocity" or "acceleration".
+    half_gauge : float
+        Half the gauge [m] for the crosslevel.
+    H : array, optional
+        As in ``band_variances``.
     """
     var = band_variances(sysm, {nm: kind for nm in outputs},
                          {"vertical": psd_vertical, "crosslevel": psd_crosslevel}, speed,
@@ -272,20 +348,45 @@ def fullcar_quasi_linear(vehicle: VehicleParams | None, fda: FDAParams, psd_vert
     * ``law="gaussian"`` (statistical linearization of C_q v|v| for a Gaussian
       v_rel): c = sqrt(8/pi) C_q sigma_vrel, constant in w.
 
+    Parameters
+    ----------
+    vehicle : VehicleParams or None
+        The vehicle (None: the NGT defaults).
+    fda : FDAParams
+        The FDA at each of the four secondary points.
+    psd_vertical, psd_crosslevel : callable
+        One-sided spatial PSDs of the vertical profile [m^2/(rad/m)] and the crosslevel
+        [rad^2/(rad/m)], Omega [rad/m] -> S(Omega).
+    speed : float
+        The vehicle speed [m/s].
+    lambda_min, lambda_max : float
+        The wavelength band [m].
+    law : str
+        "harmonic" or "gaussian" (above).
+    peak_factor : float
+        X / sigma_rel of the harmonic law.
+    n : int
+        Wavenumbers of the grid.
+    track, contact : TrackModelParams, ContactParams, optional
+        As in ``full_car`` (None: the defaults).
+    rtol : float
+        The relative tolerance of the fixed point.
+    carbody : CarbodyParams, optional
+        As in ``full_car``.
+    solver : str
+        "direct" solves the dynamic stiffness at every damping value the fixed
+        point tries; "low-rank" (constant-in-w laws only) solves it once, at the first
+        value, and updates it for the others exactly (Woodbury: the FDA damping matrix
+        has the rank of the number of FDAs, ``LowRankResponse``), several times faster;
+        the two agree to round-off (tests/test_linear_lowrank.py).
+
     Returns
     -------
     dict with ``sigma_rel`` [m], ``sigma_vrel`` [m/s], ``c_fda`` (float, or the
     law's value at 1 rad/s for "harmonic") [N s/m], ``amplitude`` X [m] (harmonic),
     ``floor`` = ``fullcar_floor_rms`` result [m/s^2], ``system``,
     ``frequency_response`` (its ``frequency_response`` on the grid of ``n``
-    wavenumbers, for ``band_variances``). ``rtol`` is the relative tolerance of the
-    fixed point; ``carbody`` as in ``full_car``.
-
-    ``solver``: "direct" solves the dynamic stiffness at every damping value the fixed
-    point tries; "low-rank" (constant-in-w laws only) solves it once, at the first
-    value, and updates it for the others exactly (Woodbury: the FDA damping matrix has
-    the rank of the number of FDAs, ``LowRankResponse``), several times faster;
-    the two agree to round-off (tests/test_linear_lowrank.py).
+    wavenumbers, for ``band_variances``).
     """
     if solver not in ("direct", "low-rank"):
         raise ValueError(f"solver must be 'direct' or 'low-rank', not {solver!r}")

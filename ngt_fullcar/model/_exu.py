@@ -88,6 +88,23 @@ class Builder:
         as held (for the eigen analysis). The yaw of a body that rolls *and* pitches must be
         constrained: roll and pitch together couple into yaw.
         Returns (object index, node index).
+
+        Parameters
+        ----------
+        mass : float
+            The body's mass [kg].
+        i_roll, i_pitch : float
+            Its moments of inertia about x and y at the centre of mass [kg m^2].
+        position : sequence of 3 float
+            The reference position of the centre of mass (the node) [m].
+        free : tuple of str
+            The free coordinates among x, y, z, roll, pitch, yaw; the others are held.
+        gravity : bool
+            Add the gravity load (mass-proportional, -z).
+        i_yaw : float, optional
+            Moment of inertia about z [kg m^2] (None: ``i_roll + i_pitch``).
+        constrained : tuple of str
+            The held coordinates that get a coordinate constraint to ground.
         """
         node = self.mbs.AddNode(NodeRigidBodyRxyz(referenceCoordinates=list(position) + [0, 0, 0]))
         i_yaw = i_yaw if i_yaw is not None else i_roll + i_pitch  # held; any positive value
@@ -105,7 +122,16 @@ class Builder:
                       axis: int = 2) -> tuple[int, int]:
         """A point mass moving along global z only (Mass1D); returns (object, node).
 
-        ``axis`` 0 or 1: along global x or y instead (no gravity load then).
+        Parameters
+        ----------
+        mass : float
+            The point mass [kg].
+        position : sequence of 3 float
+            Its reference position [m].
+        gravity : bool
+            Add its weight as a coordinate load (only along z and for a positive mass).
+        axis : int
+            2: along global z; 0 or 1: along global x or y instead (no gravity load then).
         """
         node = self.mbs.AddNode(Node1D(referenceCoordinates=[0.0]))
         body = self.mbs.AddObject(ObjectMass1D(mass=mass, nodeNumber=node,
@@ -122,6 +148,15 @@ class Builder:
 
         ``constrain=False`` only records it as held (for the eigen analysis), for a
         coordinate on which no force acts. Returns the constraint index, or -1.
+
+        Parameters
+        ----------
+        node : int
+            The node index.
+        coordinate : int
+            The index of the coordinate in the node.
+        constrain : bool
+            Add the coordinate constraint to ground (False: only record it as held).
         """
         self.held.append((node, coordinate))
         if not constrain:
@@ -146,8 +181,24 @@ class Builder:
 
         ``dz0`` is the initial z(upper) - z(lower). The force on the upper point is
         preload - k (dz - dz0) - c dz'. Only the z direction carries force, so the
-        element acts vertically for any horizontal offset of the points. ``axis`` 0 or 1:
-        along global x or y instead.
+        element acts vertically for any horizontal offset of the points.
+
+        Parameters
+        ----------
+        m_lower, m_upper : int
+            Position markers of the lower and upper point.
+        k : float
+            Stiffness [N/m].
+        c : float
+            Damping coefficient [N s/m].
+        preload : float
+            The force at ``dz0`` [N] (positive: compression).
+        dz0 : float
+            The initial z(upper) - z(lower) [m].
+        user_function : callable, optional
+            A ``springForceUserFunction`` replacing Exudyn's built-in law.
+        axis : int
+            2: along global z; 0 or 1: along global x or y instead.
         """
         offset = dz0 + (preload / k if k > 0 else 0.0)
         kw = {}
@@ -161,15 +212,50 @@ class Builder:
 
     # sensors ------------------------------------------------------------------
     def sensor_body(self, name: str, body: int, local, ovt) -> None:
+        """Store a body sensor at a body-fixed point under ``name`` in ``sensors``.
+
+        Parameters
+        ----------
+        name : str
+            The key in ``sensors``.
+        body : int
+            The body index.
+        local : sequence of 3 float
+            The body-fixed point [m].
+        ovt : exudyn.OutputVariableType
+            The measured quantity.
+        """
         self.sensors[name] = self.mbs.AddSensor(SensorBody(
             bodyNumber=body, localPosition=list(local), outputVariableType=ovt,
             storeInternal=True, writeToFile=False))
 
     def sensor_node(self, name: str, node: int, ovt) -> None:
+        """Store a node sensor under ``name`` in ``sensors``.
+
+        Parameters
+        ----------
+        name : str
+            The key in ``sensors``.
+        node : int
+            The node index.
+        ovt : exudyn.OutputVariableType
+            The measured quantity.
+        """
         self.sensors[name] = self.mbs.AddSensor(SensorNode(
             nodeNumber=node, outputVariableType=ovt, storeInternal=True, writeToFile=False))
 
     def sensor_object(self, name: str, obj: int, ovt) -> None:
+        """Store an object sensor under ``name`` in ``sensors``.
+
+        Parameters
+        ----------
+        name : str
+            The key in ``sensors``.
+        obj : int
+            The object index.
+        ovt : exudyn.OutputVariableType
+            The measured quantity.
+        """
         self.sensors[name] = self.mbs.AddSensor(SensorObject(
             objectNumber=obj, outputVariableType=ovt, storeInternal=True, writeToFile=False))
 
@@ -184,6 +270,18 @@ def displacement_input_law(b: Builder, var: str, rate_var: str | None, symbolic:
     Marker 0 is the rail (sleeper) point, marker 1 the wheel point. Exudyn passes
     ``displacement`` = p1 - p0 - offset, so the built-in law is f = k d + c d';
     a rail raised by w compresses the spring by w: f = k (d - w) + c (d' - w').
+
+    Parameters
+    ----------
+    b : Builder
+        The model being built (a symbolic function is kept alive in ``b.keep_alive``).
+    var : str
+        Name of the variable holding the input displacement w [m].
+    rate_var : str or None
+        Name of the variable holding its rate w' [m/s] (None: no damping force).
+    symbolic : bool
+        True: a symbolic user function reading Exudyn symbolic variables; False: a Python
+        function reading ``mbs.variables``.
     """
     if symbolic:
         def uf(mbs, t, itemNumber, displacement, velocity, stiffness, damping, offset):
@@ -364,7 +462,21 @@ class BuiltModel:
 def simulation_settings(step: float, end_time: float, spectral_radius: float,
                         newton_rel_tol: float, modified_newton: bool,
                         output_period: float) -> exu.SimulationSettings:
-    """Generalized-alpha settings used by every run (single thread, no files)."""
+    """Generalized-alpha settings used by every run (single thread, no files).
+
+    Parameters
+    ----------
+    step, end_time : float
+        The fixed time step and the end time [s].
+    spectral_radius : float
+        The generalized-alpha spectral radius at infinity.
+    newton_rel_tol : float
+        The Newton relative tolerance.
+    modified_newton : bool
+        Use modified Newton (Jacobian updated only when needed).
+    output_period : float
+        The sensors' write period [s].
+    """
     ss = exu.SimulationSettings()
     ti = ss.timeIntegration
     ti.endTime = end_time
@@ -421,6 +533,15 @@ def symbolic_generic_force(b: Builder, function, n: int):
     their real length ``n``. ``function(mbs, t, itemNumber, q, q_t)`` returns the
     generalized forces (a list of ``n`` expressions) that act on the coordinates, in
     ``M q'' + ... = f``. The expression tree is evaluated in C++ in every residual.
+
+    Parameters
+    ----------
+    b : Builder
+        The model being built (the recorded function is kept alive in ``b.keep_alive``).
+    function : callable
+        ``function(mbs, t, itemNumber, q, q_t)`` -> list of ``n`` symbolic expressions.
+    n : int
+        The number of coordinates of the ``ObjectGenericODE2``.
     """
     rec = ESYM.GetRecording()
     ESYM.SetRecording(True)

@@ -116,6 +116,19 @@ class FlexibleCarbody:
         return self.markers[name]
 
     def sensor(self, b: Builder, sensor_name: str, name: str, ovt) -> None:
+        """Store a sensor at the interface node of ``name`` under ``sensor_name``.
+
+        Parameters
+        ----------
+        b : Builder
+            The model being built (the sensor goes into ``b.sensors``).
+        sensor_name : str
+            The key in ``b.sensors``.
+        name : str
+            The interface point.
+        ovt : exudyn.OutputVariableType
+            The measured quantity.
+        """
         b.sensors[sensor_name] = b.mbs.AddSensor(SensorSuperElement(
             bodyNumber=self.body, meshNodeNumber=self.mesh_index[name], outputVariableType=ovt,
             storeInternal=True, writeToFile=False))
@@ -125,9 +138,21 @@ def add_flexible_carbody(b: Builder, fe: CarbodyFE, position, points: dict,
                          gravity: bool = True) -> FlexibleCarbody:
     """Add the flexible car body with its reference frame at ``position``.
 
-    ``points`` names the interface points (local (x, y, z), x at an FE station). The
-    modal coordinates start at the static sag (``CarbodyFE.static_modal_coordinates``),
+    The modal coordinates start at the static sag (``CarbodyFE.static_modal_coordinates``),
     so with the secondary springs preloaded at the sagged points the car starts at rest.
+
+    Parameters
+    ----------
+    b : Builder
+        The model being built.
+    fe : CarbodyFE
+        The car body's FE beam and its modes.
+    position : sequence of 3 float
+        The reference frame's initial position [m].
+    points : dict
+        Interface point name -> local (x, y, z) [m], x at an FE station.
+    gravity : bool
+        Add the gravity load (mass-proportional, -z).
     """
     mbs = b.mbs
     pos, M, K, psi, index = mesh(fe, points)

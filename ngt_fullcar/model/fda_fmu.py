@@ -407,9 +407,19 @@ class FDAFmuBank:
     def step(self, t: float, dt: float, inputs, input_rates=None) -> np.ndarray:
         """Set the inputs at ``t``, doStep(t, dt), return the outputs (n, 5) at t + dt.
 
-        ``input_rates`` (n, 2) = ``[da_c/dt, dv_b/dt]`` (optional) extrapolates the car
-        acceleration and bogie velocity linearly over this step; without it they are
-        held. The returned array is a copy.
+        The returned array is a copy.
+
+        Parameters
+        ----------
+        t : float
+            The communication point [s].
+        dt : float
+            The communication step [s].
+        inputs : array (n, 5)
+            ``[z_c, v_c, a_c, z_b, v_b]`` at ``t``.
+        input_rates : array (n, 2), optional
+            ``[da_c/dt, dv_b/dt]``: extrapolates the car acceleration and bogie velocity
+            linearly over this step; without it they are held.
         """
         if not self.initialized or self._closed:
             self._require_init()
@@ -506,6 +516,13 @@ class FDAFmuBank:
 
         Returns True if the compiled helper (``model/fmu_bank.c``) is used, False for the
         Python loop (no C compiler, or ``use_c=False``).
+
+        Parameters
+        ----------
+        car, bogie : sequence of BankPoint
+            The car-side and bogie-side point of each instance.
+        use_c : bool
+            Use the compiled helper if it is available.
         """
         n = self.n
         self._car_pts = (BankPoint * n)(*car)
@@ -574,6 +591,15 @@ class FDAFmuBank:
 
         The Python reference of the C helper: exact Tait-Bryan point kinematics; the
         car-point jerk is the backward difference of its acceleration (zero at first).
+
+        Parameters
+        ----------
+        q, qd, qdd : array
+            The ODE2 coordinates, velocities and accelerations.
+        h : float
+            The time step of the backward difference [s].
+        first : bool
+            The first step: the car-point jerk is zero.
         """
         u = np.empty((self.n, 5))
         r = np.empty((self.n, 2))
@@ -589,8 +615,16 @@ class FDAFmuBank:
     def step_state(self, q, qd, qdd, t: float, dt: float) -> np.ndarray:
         """One step [t, t + dt] of every instance, driven by the bound points at the state.
 
-        ``q``, ``qd``, ``qdd`` are the ODE2 coordinates, velocities and accelerations at t
-        (float64 arrays). Returns the outputs (n, 5) at t + dt (a view: copy to keep).
+        Returns the outputs (n, 5) at t + dt (a view: copy to keep).
+
+        Parameters
+        ----------
+        q, qd, qdd : array of float64
+            The ODE2 coordinates, velocities and accelerations at t.
+        t : float
+            The communication point [s].
+        dt : float
+            The communication step [s].
         """
         if self._clib is not None:
             rc = self._cstep(ctypes.byref(self._fns), self.n, self._comps_arr, self._car_pts,
@@ -696,7 +730,17 @@ def _point_motion(p: "BankPoint", q, qd, qdd) -> tuple[float, float, float]:
 # ---------------------------------------------------------------------------
 
 def harmonic_with_rates(amp_c: float, amp_b: float, freq: float, phase_b: float = 0.0):
-    """t -> (z_c, v_c, a_c, z_b, v_b, da_c/dt, dv_b/dt) of ``ngt_fullcar.fda.harmonic_motion``."""
+    """t -> (z_c, v_c, a_c, z_b, v_b, da_c/dt, dv_b/dt) of ``ngt_fullcar.fda.harmonic_motion``.
+
+    Parameters
+    ----------
+    amp_c, amp_b : float
+        Amplitudes of the car-side and bogie-side points [m].
+    freq : float
+        Frequency [Hz].
+    phase_b : float
+        Phase of the bogie-side motion [rad].
+    """
     w = 2 * math.pi * freq
 
     def motion(t):
@@ -719,6 +763,21 @@ def reference_check(fmu_path, fdas: Sequence[FDAParams], duration: float = 1.0, 
     rates, and compares with ``ngt_fullcar.fda.reference_response`` (plunger
     starting at z_b, v_b). Returns an array (len(fdas), 5): for each output
     ``[F_car, F_bogie, z_pi, s_rel, dp]``, max |FMU - reference| / max |reference|.
+
+    Parameters
+    ----------
+    fmu_path : path or None
+        The .fmu (None: ours).
+    fdas : sequence of FDAParams
+        One FDA per instance.
+    duration : float
+        Simulated time [s].
+    dt : float
+        Communication step [s].
+    internal_step : float, optional
+        The FMU's largest RK4 substep [s] (None: the FMU's default).
+    harmonic : dict, optional
+        Keyword arguments of ``harmonic_with_rates`` (None: ``STANDARD_HARMONIC``).
     """
     h = dict(STANDARD_HARMONIC if harmonic is None else harmonic)
     full = harmonic_with_rates(**h)

@@ -49,6 +49,12 @@ def body_kinematics(q, qd, qdd):
 
     Returns (z, zd, zdd, f, fd, fdd, g, gd, gdd) with z_p = z - px f + py g, where
     f = cos(phi) sin(theta), g = sin(phi) and (z, phi, theta) = q[2:5].
+
+    Parameters
+    ----------
+    q, qd, qdd : sequence of 6 float
+        The node's displacement coordinates (x, y, z, roll, pitch, yaw) [m, rad], their
+        velocities and accelerations.
     """
     z, ph, th = q[2], q[3], q[4]
     zd, phd, thd = qd[2], qd[3], qd[4]
@@ -66,6 +72,13 @@ def point_kinematics(q, qd, qdd, px: float, py: float):
 
     The body is a Tait-Bryan xyz node with yaw held at zero: z_p = z - px cos(phi)
     sin(theta) + py sin(phi), with (z, phi, theta) = q[2:5] (displacements).
+
+    Parameters
+    ----------
+    q, qd, qdd : sequence of 6 float
+        The node's displacement coordinates [m, rad], their velocities and accelerations.
+    px, py : float
+        The point's local x and y [m].
     """
     z, zd, zdd, f, fd, fdd, g, gd, gdd = body_kinematics(q, qd, qdd)
     return (z - px * f + py * g, zd - px * fd + py * gd, zdd - px * fdd + py * gdd)
@@ -74,10 +87,18 @@ def point_kinematics(q, qd, qdd, px: float, py: float):
 def point_motion(coords: np.ndarray, px: float, py: float, pz=None) -> np.ndarray:
     """Vertical displacement of a body point at local (px, py, pz) over time.
 
-    ``coords`` (n, 6): the displacement coordinates (x, y, z, roll, pitch, yaw) of a
-    Tait-Bryan node with yaw held at zero; exact, as ``point_kinematics``. ``pz``
-    (n,), optional: the point's local height over time (the elastic deflection of a
-    flexible car body, which moves with the reference frame).
+    Exact, as ``point_kinematics``.
+
+    Parameters
+    ----------
+    coords : (n, 6) array
+        The displacement coordinates (x, y, z, roll, pitch, yaw) [m, rad] of a
+        Tait-Bryan node with yaw held at zero.
+    px, py : float
+        The point's local x and y [m].
+    pz : (n,) array, optional
+        The point's local height over time [m] (the elastic deflection of a flexible
+        car body, which moves with the reference frame).
     """
     ph, th = coords[:, 3], coords[:, 4]
     z = coords[:, 2] - px * np.cos(ph) * np.sin(th) + py * np.sin(ph)
@@ -163,8 +184,20 @@ def elastic_kinematics(q, qd, qdd, i: int, m: int, row, body):
     """(u h, (u h)', (u h)'') of an elastic deflection u = row . eta on a Tait-Bryan body.
 
     The deflection is along the body's local z, so its global vertical part is u cos(phi)
-    cos(theta) = u h; ``i`` is the first ODE2 index of the modal coordinates eta (m of
-    them), ``body`` the (z, phi, theta) coordinates, velocities and accelerations.
+    cos(theta) = u h.
+
+    Parameters
+    ----------
+    q, qd, qdd : sequence of float
+        The ODE2 coordinates, velocities and accelerations of the system.
+    i : int
+        The first ODE2 index of the modal coordinates eta.
+    m : int
+        The number of modal coordinates.
+    row : sequence of float
+        The point's local deflection per modal coordinate [m].
+    body : tuple
+        The body's ((phi, theta), (phi', theta'), (phi'', theta'')) [rad, rad/s, rad/s^2].
     """
     (ph, th), (phd, thd), (phdd, thdd) = body
     u = sum(row[k] * q[i + k] for k in range(m))
@@ -208,7 +241,15 @@ class AttachmentPoint:
             raise ValueError("a point of the car in 3-D has no elastic deflection")
 
     def read(self, q, qd, qdd, cache: dict | None = None):
-        """(z, z', z'') of the point; ``cache`` shares the body terms between points."""
+        """(z, z', z'') of the point; ``cache`` shares the body terms between points.
+
+        Parameters
+        ----------
+        q, qd, qdd : sequence of float
+            The ODE2 coordinates, velocities and accelerations of the system.
+        cache : dict, optional
+            ODE2 index -> ``body_kinematics`` terms, filled and reused.
+        """
         i = self.index
         if not self.rigid:
             return q[i], qd[i], qdd[i]
@@ -280,7 +321,21 @@ class FmuCoupling:
     @classmethod
     def for_full_car(cls, model, fda: FDAParams, fmu_path, step: float,
                      n_steps: int | None = None) -> "FmuCoupling":
-        """The four FDAs of a full car built with ``fda_mode="fmu"``."""
+        """The four FDAs of a full car built with ``fda_mode="fmu"``.
+
+        Parameters
+        ----------
+        model : FullCarModel
+            The built car (its ``fda_points``, ``nodes``, ``fmu_vars``, ``mbs``).
+        fda : FDAParams
+            The FDA of the points that do not name their own.
+        fmu_path : path or None
+            The FDA FMU (None: ours).
+        step : float
+            Exudyn step = communication step [s].
+        n_steps : int, optional
+            Steps of the run (preallocates the output record).
+        """
         pts = []
         flex = getattr(model, "flex", None)
         for pt in model.fda_points:

@@ -82,8 +82,24 @@ def damping_user_function(fda: FDAParams, symbolic: bool, builder: Builder, item
     With marker 0 on the car body and marker 1 on the plunger, ``velocity`` is
     v_plunger - v_car = v_rel, and +f acts on the car body, -f on the plunger.
     With ``cq_var``/``rate_var`` (the controlled cross-section) C_q is read from a
-    variable and f gains the term alpha' rho A l v (variable ``rate_var``). ``axis``: the
-    element's axis (0, 1, 2: global x, y, z).
+    variable and f gains the term alpha' rho A l v (variable ``rate_var``).
+
+    Parameters
+    ----------
+    fda : FDAParams
+        The FDA (``C_q``, ``atf`` and ``sign_mode`` are used).
+    symbolic : bool
+        Symbolic (C++) user function, else a Python callback reading ``mbs.variables``.
+    builder : Builder
+        The model being built (a symbolic function is kept alive in ``keep_alive``).
+    item_type : str
+        The Exudyn item type of the connector, e.g. "ObjectConnectorCartesianSpringDamper".
+    cq_var : str, optional
+        The variable holding C_q (None: the constant ``fda.C_q``).
+    rate_var : str, optional
+        The variable holding alpha' rho A l (used with ``cq_var``).
+    axis : int
+        The element's axis (0, 1, 2: global x, y, z).
     """
     c_q, atf, exact = fda.C_q, fda.atf, fda.sign_mode == "exact"
     controlled = cq_var is not None
@@ -158,6 +174,8 @@ def add_native_fda(b: Builder, car_body: int, car_local, car_global, bogie_body:
         FDAs put T^T M_f T into the network; a controlled one keeps it in its own
         ``ObjectGenericODE2``, whose mass matrix the controller rewrites. The plunger
         spring and the damper stay connectors with exact point kinematics.
+    car_row : dict, optional
+        The car point's height row on ``network`` (network position -> coefficient).
     axis : {0, 1, 2}
         The element's axis, global x, y or z (2: the secondary suspension's FDA; 0: a yaw
         FDA); ``car_row`` is then the car point's displacement row along it.

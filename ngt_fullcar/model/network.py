@@ -84,6 +84,15 @@ class LinearNetwork:
         Its mass matrix can be rewritten on its own (a controlled FDA's M_f(alpha)); the
         object's T (over its nodes' coordinates, in their order) is appended to
         ``local_T``, so that the writer forms T^T M2 T for any M2.
+
+        Parameters
+        ----------
+        mbs : exudyn.MainSystem
+            The system the object is added to.
+        rows : sequence of dict
+            The rows (network position -> coefficient) of the object's coordinates.
+        M2 : (len(rows), len(rows)) array
+            The mass matrix over the rows [kg].
         """
         nodes = sorted({self.owner[i][0] for r in rows for i in r}, key=self.start.get)
         local, n = {}, 0
@@ -100,7 +109,15 @@ class LinearNetwork:
         return sum(1 for nd, _ in self.owner if nd == node)
 
     def rigid_row(self, node: int, x: float, y: float) -> dict:
-        """Height row of the point at local (x, y) of a Tait-Bryan node (6 coordinates)."""
+        """Height row of the point at local (x, y) of a Tait-Bryan node (6 coordinates).
+
+        Parameters
+        ----------
+        node : int
+            The node (registered if new).
+        x, y : float
+            The point's local x and y [m].
+        """
         o = self.node(node, 6)
         return {o + 2: 1.0, o + 3: y, o + 4: -x}
 
@@ -121,6 +138,17 @@ class LinearNetwork:
         Its generalized force is fz times the gradient of the point's height; the part
         linear in the rotations is -fz times the Hessian of the height, here by central
         differences of the exact rotation (the linear model has its own closed form).
+
+        Parameters
+        ----------
+        node : int
+            The node (registered if new).
+        local : sequence of 3 float
+            The point in body coordinates [m].
+        fz : float
+            The vertical force [N].
+        h : float
+            The step of the central differences [rad].
         """
         if fz == 0.0:
             return
@@ -139,7 +167,21 @@ class LinearNetwork:
 
     def element(self, lower: dict, upper: dict, k: float, c: float, preload: float = 0.0,
                 d0: float = 0.0) -> None:
-        """A spring-damper (k, c) between two rows; ``preload`` [N] compresses it at d = d0."""
+        """A spring-damper (k, c) between two rows; ``preload`` [N] compresses it at d = d0.
+
+        Parameters
+        ----------
+        lower, upper : dict
+            The height rows (network position -> coefficient) of the two points.
+        k : float
+            Stiffness [N/m].
+        c : float
+            Damping coefficient [N s/m].
+        preload : float
+            The force at d = d0 [N] (positive: compression).
+        d0 : float
+            The reference d = z_upper - z_lower [m].
+        """
         t = dict(upper)
         for i, v in lower.items():
             t[i] = t.get(i, 0.0) - v

@@ -136,12 +136,6 @@ class QuarterCarModel(BuiltModel):
             out["fda_s_rel"] = self.coupling.series(t)["fda_s_rel"][:, 0]
         return out
 
-    def ode2_index(self, body: str) -> int:
-        """ODE2 index of a body's vertical coordinate (after Assemble)."""
-        if body == "plunger":
-            return self.mbs.GetNodeODE2Index(self.native.plunger_node)
-        return self.mbs.GetNodeODE2Index(self.nodes[body])
-
 
 def linear_reference(model: QuarterCarModel, c_fda: float = 0.0) -> linear.LinearSystem:
     """The independent linear model of the same quarter car (``ngt_fullcar.linear``)."""
@@ -319,13 +313,21 @@ def simulate(model: QuarterCarModel, u: np.ndarray, step: float, du: np.ndarray 
 
     Parameters
     ----------
-    model : from ``build_quarter_car`` (not yet assembled)
+    model : QuarterCarModel
+        From ``build_quarter_car`` (not yet assembled).
     u, du : (n+1,) arrays
         Input [m] and its rate [m/s] on the time grid (du only for contact damping).
-    step : time step [s]
-    spectral_radius : generalized-alpha rho_inf; 0.8 damps the stiff track modes
-        (> 200 Hz) numerically, leaving the modes below 20 Hz practically untouched
-    output_period : sensor output period [s] (default every step)
+    step : float
+        Time step [s].
+    spectral_radius : float
+        Generalized-alpha rho_inf; 0.8 damps the stiff track modes (> 200 Hz)
+        numerically, leaving the modes below 20 Hz practically untouched.
+    output_period : float, optional
+        Sensor output period [s] (default every step).
+    newton_rel_tol : float
+        The Newton relative tolerance.
+    fmu_path : path, optional
+        The FDA FMU of a model built with ``fda_mode="fmu"`` (None: ours).
     """
     u = np.asarray(u, float)
     n = u.size - 1

@@ -57,6 +57,15 @@ def kinematic_wavelength_conicity(table, amplitudes, n: int = 4000):
 
     Returns ``(conicity, wavelength)`` arrays; e0 is the table's contact semi-width and r0
     its taping-line radius.
+
+    Parameters
+    ----------
+    table : ContactTable
+        The contact functions (``y`` and ``delta_r``).
+    amplitudes : array_like
+        Amplitudes y0 [m], within the table.
+    n : int
+        Points of the integral over a quarter period.
     """
     a = _check(table, amplitudes)
     dr = _delta_r(table)

@@ -127,7 +127,25 @@ def cone_tables(lam: float, r0: float, b0: float, rail_crown_radius: float, E: f
     """The tables of conical wheels (conicity ``lam``) on knife-edge rails, the textbook
     geometry of ``ngt_fullcar.vehicle.elements.WheelsetContact``: rolling radii
     r0 +- lam y, contact angles lam, contact points at +-b0, no rise, roll lam y / b0, the
-    ellipse of the wheel radius and the rail crown."""
+    ellipse of the wheel radius and the rail crown.
+
+    Parameters
+    ----------
+    lam : float
+        The conicity [-].
+    r0 : float
+        The rolling radius in the centred position [m].
+    b0 : float
+        Lateral distance of each contact point from the wheelset's centre [m].
+    rail_crown_radius : float
+        The rail head's crown radius [m] (the ellipse's lateral curvature).
+    E, nu : float
+        Young's modulus [Pa] and Poisson's ratio of wheel and rail.
+    load : float
+        The load at which the ellipse is computed [N] (its axes scale with N^(1/3)).
+    y_max, step : float
+        The tables' lateral shifts -y_max..y_max [m] every ``step`` [m].
+    """
     y = np.arange(-y_max, y_max + step / 2, step)
     n = len(y)
     h = hertz_ellipse(load, 0.5 / r0, 0.5 / rail_crown_radius, E, nu)
@@ -160,7 +178,19 @@ def profile_tables(g: ContactGeometry, E: float, nu: float, ref_load: float,
                    y_max: float = 0.012, step: float = 5e-5) -> DynamicTables:
     """``dynamic_tables`` of ``g`` (its contact table first: a few seconds), kept per
     process and on disk (``cache_dir``, keyed by a digest of every input; a file that
-    does not read back is computed again)."""
+    does not read back is computed again).
+
+    Parameters
+    ----------
+    g : ContactGeometry
+        Wheel, rail and track data.
+    E, nu : float
+        Young's modulus [Pa] and Poisson's ratio of wheel and rail.
+    ref_load : float
+        The load at which the ellipse is computed [N] (its axes scale with N^(1/3)).
+    y_max, step : float
+        The lateral shifts -y_max..y_max [m] every ``step`` [m] (``contact_table``).
+    """
     key = (CACHE_VERSION, g.wheel.name, g.wheel.s.tobytes(), g.wheel.f.tobytes(), g.wheel.back,
            g.rail.name, g.rail.u.tobytes(), g.rail.z.tobytes(), g.wheel_radius, g.inclination,
            g.gauge, g.flange_back, g.gauge_depth, E, nu, ref_load, y_max, step)

@@ -81,7 +81,21 @@ def _texts(result) -> dict[str, str]:
 
 def html_page(result, out: str | Path, figure_path: Path, tabs: dict, txt: dict) -> Path:
     """``out/fda_variants/index.html``: the markdown's tables (``tables``) and texts
-    (``_texts``) and its figure, through the report layer."""
+    (``_texts``) and its figure, through the report layer.
+
+    Parameters
+    ----------
+    result : Result
+        An ``fda_variants`` result.
+    out : str or Path
+        The folder of ``fda_variants.md``; the page goes to ``out/fda_variants/``.
+    figure_path : Path
+        The written figure of the reductions by band (linked by its file name).
+    tabs : dict
+        The tables of ``tables``: name -> (header, rows).
+    txt : dict
+        The texts of ``_texts``: name -> paragraph.
+    """
     meta = result.meta
     secs = [section("summary", "What each variant buys",
                     [text(txt["intro"]), bullets(headline(result)), text(txt["baseline"])]),

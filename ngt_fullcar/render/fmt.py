@@ -34,7 +34,17 @@ def fixed(v, nd: int = 2) -> str:
 
 
 def pm(mean, half, nd: int = 2) -> str:
-    """``mean +- half`` (the half-width of a confidence interval), or the mean alone."""
+    """``mean +- half`` (the half-width of a confidence interval), or the mean alone.
+
+    Parameters
+    ----------
+    mean : float or None
+        The mean; None gives '-'.
+    half : float or None
+        The half-width of the interval; None or NaN gives the mean alone.
+    nd : int
+        Decimals of both numbers.
+    """
     if mean is None:
         return "-"
     if half is None or (isinstance(half, float) and not math.isfinite(half)):

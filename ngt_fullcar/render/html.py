@@ -31,6 +31,19 @@ def text(t: str) -> dict:
 
 
 def table(header: list, rows: list[list], caption: str = "", align: str = "") -> dict:
+    """A table block (every cell turned into a string).
+
+    Parameters
+    ----------
+    header : list
+        The column headings.
+    rows : list of list
+        The rows, one cell per column.
+    caption : str
+        The caption under the table ('' for none).
+    align : str
+        One letter a column, e.g. ``"lrr"`` ('': the first column left, the others right).
+    """
     return {"kind": "table", "header": [str(h) for h in header],
             "rows": [[str(c) for c in r] for r in rows], "caption": caption,
             "align": align or "l" + "r" * (len(header) - 1)}
@@ -46,11 +59,36 @@ def bullets(items: list[str]) -> dict:
 
 def section(sid: str, title: str, blocks: list[dict] | None = None,
             children: list[dict] | None = None) -> dict:
+    """A section of a page.
+
+    Parameters
+    ----------
+    sid : str
+        Its ``id``, the anchor the navigation links to.
+    title : str
+        Its heading.
+    blocks : list of dict, optional
+        Its blocks (``text``, ``table``, ``figure``, ``bullets``); None: none.
+    children : list of dict, optional
+        Its sub-sections (made by ``section``); None: none.
+    """
     return {"id": sid, "title": title, "blocks": blocks or [], "children": children or []}
 
 
 def render_page(title: str, command: str, sections: list[dict], subtitle: str = "") -> str:
-    """The HTML text of a page."""
+    """The HTML text of a page.
+
+    Parameters
+    ----------
+    title : str
+        The page title.
+    command : str
+        The command that wrote the page (shown on it).
+    sections : list of dict
+        The sections (made by ``section``).
+    subtitle : str
+        A line under the title ('' for none).
+    """
     return ENV.get_template("report.html.j2").render(
         title=title, subtitle=subtitle, command=command, sections=sections,
         written=datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"))
@@ -58,7 +96,21 @@ def render_page(title: str, command: str, sections: list[dict], subtitle: str = 
 
 def write_page(path: str | Path, title: str, command: str, sections: list[dict],
                subtitle: str = "") -> Path:
-    """Write the page (atomically) and return its path."""
+    """Write the page (atomically) and return its path.
+
+    Parameters
+    ----------
+    path : str or Path
+        The HTML file to write.
+    title : str
+        The page title.
+    command : str
+        The command that wrote the page (shown on it).
+    sections : list of dict
+        The sections (made by ``section``).
+    subtitle : str
+        A line under the title ('' for none).
+    """
     path = Path(path)
     atomic_write_text(path, render_page(title, command, sections, subtitle))
     return path

@@ -23,7 +23,17 @@ def _pm(d: dict | None, fmt: str = ".3f") -> str:
 
 def write_stability(results: dict, out: str | Path, command: str) -> list[Path]:
     """``stability.json`` ({car: the stability result}), ``stability.md`` and each car's
-    page and plots (``stability_<car>.md``, ``stability_<car>/``)."""
+    page and plots (``stability_<car>.md``, ``stability_<car>/``).
+
+    Parameters
+    ----------
+    results : dict
+        Car name -> ``stability`` result.
+    out : str or Path
+        The folder to write into.
+    command : str
+        The command that wrote the files (in the JSON's ``meta`` and the markdown header).
+    """
     out = Path(out)
     files = []
     summary = []

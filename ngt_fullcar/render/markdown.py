@@ -8,7 +8,17 @@ from ..io import atomic_write_text
 
 
 def table(header: list[str], rows: list[list], align: str | None = None) -> list[str]:
-    """Lines of a markdown table (cells as given; ``align`` e.g. 'lrr')."""
+    """Lines of a markdown table (cells as given; ``align`` e.g. 'lrr').
+
+    Parameters
+    ----------
+    header : list of str
+        The column headings.
+    rows : list of list
+        The rows, one cell per column (written with ``str``).
+    align : str, optional
+        One letter a column: ``l``, ``r`` or ``c``; None: markdown's default.
+    """
     sep = ["---"] * len(header)
     if align:
         sep = [{"l": ":---", "r": "---:", "c": ":---:"}[a] for a in align]
@@ -34,6 +44,22 @@ def write_study(result, out: str | Path, stem: str, plots_dir: str, plot, page) 
 
     ``page(res)`` returns the markdown text; ``res`` is the result as a dict, with the
     written figures listed in ``res["plots"]`` (relative to ``out``).
+
+    Parameters
+    ----------
+    result : Result
+        The study result; its ``meta["command"]`` names the command, ``meta["plots"]``
+        (default True) whether figures are drawn.
+    out : str or Path
+        The folder to write into.
+    stem : str
+        The name of the JSON and markdown files, without suffix.
+    plots_dir : str
+        The folder of the figures, relative to ``out``.
+    plot : callable
+        ``plot(res, folder, command)`` draws the figures and returns their paths.
+    page : callable
+        ``page(res)`` returns the markdown text.
     """
     out = Path(out)
     res = result.to_dict()

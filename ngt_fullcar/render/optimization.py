@@ -129,7 +129,19 @@ TABLE_NOTE = ("Time domain mean +- 95 % CI (quasi-linear in brackets); `!` marks
 
 def html_page(result, out: Path, pareto_png: Path, verified: tuple[list, list]) -> Path:
     """``out/index.html`` (``out`` = the optimization folder) through the report layer;
-    ``verified`` is ``verified_table``'s header and rows, shared with the markdown."""
+    ``verified`` is ``verified_table``'s header and rows, shared with the markdown.
+
+    Parameters
+    ----------
+    result : Result
+        An ``optimization`` result.
+    out : Path
+        The optimization folder.
+    pareto_png : Path
+        The written Pareto-front figure (linked by its file name).
+    verified : tuple of (list, list)
+        The header and rows of ``verified_table``.
+    """
     meta = result.meta
     secs = [section("answer", "Answer", [text(_answer(result))]),
             section("method", "Method", [text(_intro(result)), text(_bounds(result))]),

@@ -30,7 +30,17 @@ FDA_LABELS = ("front left", "front right", "rear left", "rear right")
 
 
 def save(fig, path: str | Path, command: str = "") -> Path:
-    """Save ``fig`` as PNG at ``path`` (atomic; the command in the PNG metadata) and close it."""
+    """Save ``fig`` as PNG at ``path`` (atomic; the command in the PNG metadata) and close it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure to save.
+    path : str or Path
+        The PNG file to write.
+    command : str
+        The command that wrote it (put in the PNG's ``Description`` metadata).
+    """
     path = Path(path)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110, bbox_inches="tight",
@@ -46,7 +56,17 @@ def figure(*args, **kwargs):
 
 
 def welch_psd(x: np.ndarray, fs: float, seg_s: float = 10.0):
-    """One-sided Welch PSD [(m/s^2)^2/Hz], Hann windows of ``seg_s`` seconds, 50 % overlap."""
+    """One-sided Welch PSD [(m/s^2)^2/Hz], Hann windows of ``seg_s`` seconds, 50 % overlap.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        The signal, e.g. an acceleration [m/s^2].
+    fs : float
+        Sampling rate [Hz].
+    seg_s : float
+        Segment length [s]; at least 256 samples, at most the whole signal.
+    """
     nper = int(min(len(x), max(256, seg_s * fs)))
     return welch(x, fs=fs, nperseg=nper)
 
@@ -98,7 +118,21 @@ def label(summary: dict) -> str:
 # --------------------------------------------------------------------------
 
 def floor_time_history(run, position: str, path, command: str, base=None) -> Path:
-    """Floor vertical acceleration against time, its quasi-static part and the window."""
+    """Floor vertical acceleration against time, its quasi-static part and the window.
+
+    Parameters
+    ----------
+    run : RunResult
+        The run, with its series.
+    position : str
+        The floor position, one of ``POSITIONS``.
+    path : str or Path
+        The PNG file to write.
+    command : str
+        The command that wrote it (put in the PNG's metadata).
+    base : RunResult, optional
+        The baseline run, drawn in grey behind it; None: not drawn.
+    """
     s, sm = run.series, run.summary
     t = s["t"]
     fig, ax = figure(figsize=(9, 3.6))
@@ -120,7 +154,23 @@ def floor_time_history(run, position: str, path, command: str, base=None) -> Pat
 
 def running_comfort(runs: list, position: str, path, command: str, title: str = "",
                     window_s: float = comfort.BLOCK_S) -> Path:
-    """Running rms and running Sperling Wz (``window_s`` windows) of several runs."""
+    """Running rms and running Sperling Wz (``window_s`` windows) of several runs.
+
+    Parameters
+    ----------
+    runs : list of RunResult
+        The runs, with their series (a baseline is drawn in grey).
+    position : str
+        The floor position, one of ``POSITIONS``.
+    path : str or Path
+        The PNG file to write.
+    command : str
+        The command that wrote it (put in the PNG's metadata).
+    title : str
+        The figure title ('': a default naming the position).
+    window_s : float
+        Length of the running windows [s].
+    """
     fig, (a1, a2) = figure(1, 2, figsize=(11, 3.6))
     for i, r in enumerate(runs):
         x = r.series[f"acc_z_{position}"]
@@ -141,15 +191,29 @@ def running_comfort(runs: list, position: str, path, command: str, title: str = 
 
 
 def psd_panel(ax, curves: list, title: str, direction: str = "vertical") -> None:
-    """Log-log PSDs ``curves`` = [(f, psd, label, color)] with Sperling's weighting of
-    ``direction`` ("vertical": B_v, "lateral": B_h) on a right axis.
+    """Log-log PSDs ``curves`` = [(f, psd, label, color[, line style])] with Sperling's
+    weighting of ``direction`` ("vertical": B_v, "lateral": B_h) on a right axis; the
+    optional fifth entry (a dict of matplotlib line properties) sets a curve's style.
 
     The y range follows the data (``psd_limits``), the x range is ``PSD_F_RANGE``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw on.
+    curves : list of tuple
+        ``(f, psd, label, color[, style])``: frequencies [Hz], PSD [(m/s^2)^2/Hz], legend
+        label, colour and optional dict of line properties.
+    title : str
+        The axes title.
+    direction : {'vertical', 'lateral'}
+        Which Sperling weighting is drawn.
     """
-    for f, p, lab, color in curves:
-        ax.loglog(f[1:], p[1:], lw=0.9, color=color, label=lab)
+    for f, p, lab, color, *style in curves:
+        ax.loglog(f[1:], p[1:], **({"lw": 0.9, "color": color, "label": lab}
+                                   | (style[0] if style else {})))
     ax.set_xlim(*PSD_F_RANGE)
-    lim = psd_limits([(f[1:], p[1:]) for f, p, _, _ in curves])
+    lim = psd_limits([(c[0][1:], c[1][1:]) for c in curves])
     if lim:
         ax.set_ylim(*lim)
     ax.set_xlabel("frequency f [Hz]")
@@ -169,7 +233,24 @@ def psd_panel(ax, curves: list, title: str, direction: str = "vertical") -> None
 
 def floor_psd(runs: list, position: str, path, command: str, title: str = "",
               part: str = "acc_z") -> Path:
-    """PSD of the floor acceleration of several runs, with the Sperling weighting B_v."""
+    """PSD of the floor acceleration of several runs, with the Sperling weighting B_v.
+
+    Parameters
+    ----------
+    runs : list of RunResult
+        The runs, with their series (a baseline is drawn in grey).
+    position : str
+        The floor position, one of ``POSITIONS``.
+    path : str or Path
+        The PNG file to write.
+    command : str
+        The command that wrote it (put in the PNG's metadata).
+    title : str
+        The axes title ('': a default naming the position).
+    part : str
+        The series prefix, e.g. ``"acc_z"`` (total) or ``"acc_z_dyn"`` (dynamic part);
+        only the evaluation window is used.
+    """
     fig, ax = figure(figsize=(9, 4.4))
     curves = []
     for i, r in enumerate(runs):
@@ -182,7 +263,17 @@ def floor_psd(runs: list, position: str, path, command: str, title: str = "",
 
 
 def fda_motion(run, path, command: str) -> Path:
-    """FDA relative stroke z_pi - z_c and plunger spring force at the four points."""
+    """FDA relative stroke z_pi - z_c and plunger spring force at the four points.
+
+    Parameters
+    ----------
+    run : RunResult
+        The run, with the series ``fda_s_rel`` and ``fda_plunger_force``.
+    path : str or Path
+        The PNG file to write.
+    command : str
+        The command that wrote it (put in the PNG's metadata).
+    """
     s = run.series
     t = s["t"]
     fig, (a1, a2) = figure(2, 1, figsize=(9, 5), sharex=True)
@@ -233,8 +324,13 @@ def _floor_figures(run, out_dir, command: str, axis: str, direction: str, names:
     files = [save(fig, out_dir / f"{stem}.png", command)]
     fig, ax = figure(figsize=(8, 4.5))
     mask = evaluation_mask(s, sm)
+    # front and rear of a symmetric car have nearly the same PSD: the front drawn wide
+    # and light under the rear's dashed line, so that neither hides the other
+    styles = {"front": {"lw": 2.2, "alpha": 0.55, "zorder": 1},
+              "centre": {"lw": 0.9, "zorder": 3}, "rear": {"lw": 1.0, "ls": "--", "zorder": 2}}
     curves = [(*welch_psd(s[names[2].format(p)][mask], sm["output_rate_hz"]),
-               f"{p} (dynamic part)", f"C{i}") for i, p in enumerate(POSITIONS)]
+               f"{p} (dynamic part)", f"C{i}", styles.get(p, {}))
+              for i, p in enumerate(POSITIONS)]
     extra = "" if direction == "vertical" else f" {direction}"
     psd_panel(ax, curves, f"PSD of the{extra} floor acceleration, with the Sperling weighting",
               direction)
@@ -244,7 +340,17 @@ def _floor_figures(run, out_dir, command: str, axis: str, direction: str, names:
 
 def run_figures(run, out_dir, command: str) -> list[Path]:
     """The figures of a single run (``ngt-fullcar run``): floor acceleration and PSD (and
-    for the car in 3-D the lateral ones and the wheel-rail forces)."""
+    for the car in 3-D the lateral ones and the wheel-rail forces).
+
+    Parameters
+    ----------
+    run : RunResult
+        The run, with its series.
+    out_dir : str or Path
+        The folder to write the PNG files into.
+    command : str
+        The command that wrote them (put in the PNGs' metadata).
+    """
     files = _floor_figures(run, out_dir, command, "z", "vertical",
                            ("acc_z_{}", "acc_z_qs_{}", "acc_z_dyn_{}"),
                            ("absolute", "quasi-static (design geometry)"), "floor_acceleration")
@@ -258,7 +364,17 @@ def run_figures(run, out_dir, command: str) -> list[Path]:
 def lateral_run_figures(run, out_dir, command: str) -> list[Path]:
     """The lateral figures of a run of the car in 3-D: the lateral floor acceleration (car-
     body frame) and its PSD with Sperling's B_h, and the wheel-rail forces (Q, Y, the
-    guiding force sums against Prud'homme's limit, Y/Q against Nadal's)."""
+    guiding force sums against Prud'homme's limit, Y/Q against Nadal's).
+
+    Parameters
+    ----------
+    run : RunResult
+        The run of the car in 3-D, with its series.
+    out_dir : str or Path
+        The folder to write the PNG files into.
+    command : str
+        The command that wrote them (put in the PNGs' metadata).
+    """
     out_dir = Path(out_dir)
     files = _floor_figures(run, out_dir, command, "y", "lateral",
                            ("acc_y_body_{}", "acc_y_qs_{}", "acc_y_dyn_{}"),
@@ -298,7 +414,26 @@ def lateral_run_figures(run, out_dir, command: str) -> list[Path]:
 def reduction_bars(cases: list[str], series: dict, study: list[float], path, command: str,
                    title: str, ylabel: str = "reduction of the rms floor acceleration [%]",
                    xlabel: str = "FDA design of Table 5.1 [-]") -> Path:
-    """Grouped bars with confidence intervals: ``series`` = {label: (means, half-widths)}."""
+    """Grouped bars with confidence intervals: ``series`` = {label: (means, half-widths)}.
+
+    Parameters
+    ----------
+    cases : list of str
+        The groups along the x axis, e.g. the FDA designs.
+    series : dict
+        ``{label: (means, half-widths)}``, one value per case; a half-width of None or
+        NaN draws no error bar.
+    study : list of float
+        Values of the study, one per case, drawn as grey bars; empty: none.
+    path : str or Path
+        The PNG file to write.
+    command : str
+        The command that wrote it (put in the PNG's metadata).
+    title : str
+        The axes title.
+    ylabel, xlabel : str
+        The axis labels.
+    """
     fig, ax = figure(figsize=(8.5, 4.2))
     n = len(series) + (1 if study else 0)
     w = 0.8 / max(n, 1)
@@ -312,7 +447,9 @@ def reduction_bars(cases: list[str], series: dict, study: list[float], path, com
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.axhline(0, color="k", lw=0.8)
-    ax.legend(fontsize=8)
+    # the legend under the axes: inside, it covered bars
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=min(n, 3),
+              frameon=False)
     ax.grid(alpha=0.3, axis="y")
     ax.set_title(title)
     return save(fig, path, command)
@@ -323,6 +460,17 @@ def comfort_along_car(runs: list, path, command: str, title: str = "") -> Path:
 
     Uses each run's summary ``carbody`` entry (``floor_x_m``, ``rms_acc_z_along_m_s2``,
     ``wz_along``): the points from the rear end (x < 0) to the front end (x > 0).
+
+    Parameters
+    ----------
+    runs : list of RunResult
+        The runs; a run without ``floor_x_m`` in its ``carbody`` entry is left out.
+    path : str or Path
+        The PNG file to write.
+    command : str
+        The command that wrote it (put in the PNG's metadata).
+    title : str
+        The figure title ('': none).
     """
     fig, (a1, a2) = figure(1, 2, figsize=(11, 4.0))
     xs_all = []

@@ -37,7 +37,22 @@ def slug(s: str) -> str:
 
 
 def run_section(run, base, out: Path, command: str, position: str = "centre") -> dict:
-    """One run's sub-section: figures in a fixed order, then its wheel-force table."""
+    """One run's sub-section: figures in a fixed order, then its wheel-force table.
+
+    Parameters
+    ----------
+    run : RunResult
+        The run, with its series.
+    base : RunResult or None
+        The baseline run, drawn behind ``run`` in its figures; None (or ``run`` itself):
+        not drawn.
+    out : Path
+        The folder of the report; the figures are written there.
+    command : str
+        The command that wrote the report (put in the PNGs' metadata).
+    position : str
+        The floor position of the text and figures, one of ``POSITIONS``.
+    """
     sm = run.summary
     lab = plots.label(sm)
     stem = slug(lab)
@@ -117,7 +132,17 @@ def software_table(software: dict) -> dict:
 
 
 def model_section(params: dict, software: dict, designs: dict | None = None) -> dict:
-    """The model description, the FDA designs, the parameters and the software."""
+    """The model description, the FDA designs, the parameters and the software.
+
+    Parameters
+    ----------
+    params : dict
+        The model parameters by section (``ModelParams`` as a dict), one table a section.
+    software : dict
+        Package name -> version.
+    designs : dict, optional
+        FDA design name -> ``FDAParams`` fields, shown in a table; None or empty: no table.
+    """
     blocks = [text(MODEL_DESCRIPTION)]
     if designs:
         blocks.append(fda_designs_table(designs))
@@ -131,7 +156,18 @@ def speed_text(speed_m_s: float) -> str:
 
 
 def ci_series(stats: dict, cases: list[str], mode: str) -> tuple[list, list, int]:
-    """Means, half-widths and the smallest seed count of a mode's reductions."""
+    """Means, half-widths and the smallest seed count of a mode's reductions.
+
+    Parameters
+    ----------
+    stats : dict
+        Statistics by ``"<case>/<mode>"``, with ``reduction_mean_pct``,
+        ``reduction_ci95_pct`` [%] and ``n_seeds``; a missing entry gives NaN and 0 seeds.
+    cases : list of str
+        The cases, in the order of the lists returned.
+    mode : str
+        The FDA mode, e.g. ``"native"``.
+    """
     st = [stats.get(f"{c}/{mode}", {}) for c in cases]
     m = [s.get("reduction_mean_pct", np.nan) for s in st]
     e = [s.get("reduction_ci95_pct", np.nan) for s in st]

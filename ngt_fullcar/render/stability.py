@@ -29,7 +29,18 @@ def _ranges(r: list) -> str:
 def plots(res: dict, folder: Path, command: str) -> list[Path]:
     """The damping ratio of the least damped mode of each kind against speed (per
     conicity; negative: unstable) and, for several
-    conicities, the critical speed against conicity."""
+    conicities, the critical speed against conicity.
+
+    Parameters
+    ----------
+    res : dict
+        The ``stability`` result as a dict (``scan``, ``curve``, ``vehicle_name``,
+        ``v_max_kmh``).
+    folder : Path
+        The folder to write the PNG files into (created).
+    command : str
+        The command that wrote them (put in the PNGs' metadata).
+    """
     folder.mkdir(parents=True, exist_ok=True)
     files = []
     for scan in res["scan"]:
@@ -106,7 +117,17 @@ def page(res: dict) -> str:
 
 
 def write(result, out: str | Path, stem: str = "stability") -> list[Path]:
-    """``<stem>.json``, ``<stem>.md`` and the figures in ``<stem>/``."""
+    """``<stem>.json``, ``<stem>.md`` and the figures in ``<stem>/``.
+
+    Parameters
+    ----------
+    result : Result
+        A ``stability`` result.
+    out : str or Path
+        The folder to write into.
+    stem : str
+        The name of the files and of the figures' folder.
+    """
     result.data["v_max_kmh"] = result.meta["v_max_kmh"]
     return md_.write_study(result, out, stem, stem, plots, page)
 
@@ -152,13 +173,33 @@ def _nonlinear_page(res: dict) -> str:
 
 
 def write_nonlinear(result, out: str | Path, stem: str = "stability") -> list[Path]:
-    """``<stem>.json`` (with ``nonlinear``), ``<stem>.md`` and ``<stem>/bifurcation.png``."""
+    """``<stem>.json`` (with ``nonlinear``), ``<stem>.md`` and ``<stem>/bifurcation.png``.
+
+    Parameters
+    ----------
+    result : Result
+        A nonlinear stability result (``nonlinear_stability.compute``).
+    out : str or Path
+        The folder to write into.
+    stem : str
+        The name of the files and of the figure's folder.
+    """
     return md_.write_study(result, out, stem, stem, _nonlinear_plots, _nonlinear_page)
 
 
 def write_nonlinear_set(results: dict, out: str | Path, command: str) -> list[Path]:
     """``nonlinear_stability.json``/``.md`` over several cases ({name: result}) and each
-    case's page and bifurcation diagram (``nonlinear_<name>.md``, ``nonlinear_<name>/``)."""
+    case's page and bifurcation diagram (``nonlinear_<name>.md``, ``nonlinear_<name>/``).
+
+    Parameters
+    ----------
+    results : dict
+        Case name -> nonlinear stability result.
+    out : str or Path
+        The folder to write into.
+    command : str
+        The command that wrote the files (in the JSON's ``meta`` and the markdown header).
+    """
     out = Path(out)
     files, rows = [], []
     for name, res in results.items():

@@ -22,6 +22,20 @@ def write(result, out: str | Path, load_run: Callable | None = None, stem: str =
 
     ``load_run(key)`` returns the stored run (with series) of a key in
     ``result["report_runs"]``; without it the report is not written.
+
+    Parameters
+    ----------
+    result : Result
+        A ``table52`` result.
+    out : str or Path
+        The folder to write into.
+    load_run : callable, optional
+        ``load_run(key)`` returns the stored run of a key, or None; None: no report.
+    stem : str
+        The name of the files, without suffix; another than ``STEM`` puts the report in
+        ``report_<stem>``.
+    title : str
+        The title of the markdown file and the report.
     """
     out = Path(out)
     files = [result.save(out / f"{stem}.json"), write_csv(result, out / f"{stem}.csv"),
@@ -53,6 +67,17 @@ def _significant(st: dict, case: str) -> str:
 
 
 def write_markdown(result, path: Path, title: str) -> Path:
+    """Write the markdown table of Table 5.2, the three positions and the statistics.
+
+    Parameters
+    ----------
+    result : Result
+        A ``table52`` result.
+    path : Path
+        The markdown file to write.
+    title : str
+        The title in the first heading.
+    """
     m, rows, stats = result.meta, result["rows"], result["stats"]
     f4 = lambda v: fmt.fixed(v, 4)  # noqa: E731
     f2 = lambda v: fmt.fixed(v, 2)  # noqa: E731
@@ -118,8 +143,31 @@ def write_markdown(result, path: Path, title: str) -> Path:
     return markdown.write(path, L)
 
 
+def seeds_cell(st: dict, n_seeds: int) -> str:
+    """The mean reduction with its 95 % interval, and the number of seeds behind it when
+    that is not the table's ``n_seeds`` (the FMU runs only the first seed by default)."""
+    cell = fmt.pm(st.get("reduction_mean_pct"), st.get("reduction_ci95_pct"))
+    n = st.get("n_seeds")
+    if cell and cell != "-" and n is not None and n != n_seeds:
+        cell += f" ({n} seed{'s' if n != 1 else ''})"
+    return cell
+
+
 def write_report(result, out: Path, load_run: Callable, title: str) -> Path:
-    """The comfort report: summary, comparison, one section per run, the model."""
+    """The comfort report: summary, comparison, one section per run, the model.
+
+    Parameters
+    ----------
+    result : Result
+        A ``table52`` result.
+    out : Path
+        The folder of the report (created); ``index.html`` and the figures go there.
+    load_run : callable
+        ``load_run(key)`` returns the stored run (with series) of a key in
+        ``result["report_runs"]``, or None (that run is left out).
+    title : str
+        The title of the report, in its page title.
+    """
     out.mkdir(parents=True, exist_ok=True)
     m, cmd = result.meta, result.meta["command"]
     runs = [load_run(r["key"]) for r in result["report_runs"]]
@@ -136,7 +184,7 @@ def write_report(result, out: Path, load_run: Callable, title: str) -> Path:
         srows.append([r["case"], r["fda"], fmt.num(r["rms_acc_z_m_s2"]),
                       fmt.num(r["study_rms_acc_z_m_s2"]), fmt.fixed(r["wz"]), fmt.fixed(r["study_wz"]),
                       fmt.fixed(r["reduction_pct"]), fmt.fixed(r["study_reduction_pct"]),
-                      fmt.pm(st.get("reduction_mean_pct"), st.get("reduction_ci95_pct"))])
+                      seeds_cell(st, n_seeds)])
     modes = list(m["modes"])
     series = {}
     for mode in modes:

@@ -14,7 +14,25 @@ from .plots import plt, save
 
 
 def track_figure(path: Path, x, irr, n, track: TrackParams, rails: bool, lay) -> None:
-    """The profile (first km), its Welch PSD over the target PSD and the layout."""
+    """The profile (first km), its Welch PSD over the target PSD and the layout.
+
+    Parameters
+    ----------
+    path : Path
+        The PNG file to write.
+    x : numpy.ndarray
+        Track coordinates s of the profile [m], spaced ``track.dx``.
+    irr : RailIrregularities
+        The synthesized irregularities (their first ``n`` points are drawn).
+    n : int
+        The number of points of the profile.
+    track : TrackParams
+        The spectra, band [lambda_min, lambda_max] and spacing dx of the synthesis.
+    rails : bool
+        Draw the left and right rails instead of the vertical irregularity z_v.
+    lay : Layout or None
+        The design layout, drawn (height and cant) in a third panel; None: no panel.
+    """
     nrows = 3 if lay is not None else 2
     fig, ax = plt.subplots(nrows, 1, figsize=(8, 3.0 * nrows), constrained_layout=True)
     show = x <= min(x[-1], 1000.0)  # at most 1 km, so that single waves stay visible

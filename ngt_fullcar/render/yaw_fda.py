@@ -29,7 +29,17 @@ def _crit(row: dict, key: str, v_max: float) -> str:
 
 
 def plot(res: dict, folder: Path, command: str) -> list[Path]:
-    """Critical speed against conicity, every design and method."""
+    """Critical speed against conicity, every design and method.
+
+    Parameters
+    ----------
+    res : dict
+        The ``yaw_fda`` result as a dict (``meta["v_max_kmh"]``, ``designs``).
+    folder : Path
+        The folder to write ``critical_speed.png`` into (created).
+    command : str
+        The command that wrote it (put in the PNG's metadata).
+    """
     folder.mkdir(parents=True, exist_ok=True)
     fig, ax = figure(figsize=(7, 4.5))
     v_max = res["meta"]["v_max_kmh"]

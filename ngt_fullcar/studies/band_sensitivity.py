@@ -22,7 +22,23 @@ LAMBDA_MAX_VALUES = (25.0, 70.0)
 def compute(runner: Runner, table52_result: Result | None, seeds: int = 3,
             params: ModelParams | None = None, bands=LAMBDA_MAX_VALUES,
             command: str = "python scenarios/band_sensitivity.py") -> Result:
-    """The Table 5.2 statistics per band (``table52_result`` supplies its own band)."""
+    """The Table 5.2 statistics per band (``table52_result`` supplies its own band).
+
+    Parameters
+    ----------
+    runner : Runner
+        Runs (or reads from the cache) the runs.
+    table52_result : Result or None
+        The Table 5.2 result (the default band); None: not included.
+    seeds : int
+        Number of irregularity seeds per band.
+    params : ModelParams or None
+        The runs' parameters (lambda_max set per band); None: the defaults.
+    bands : sequence of float
+        The lambda_max values [m] run here.
+    command : str
+        The command line recorded in the results' meta.
+    """
     params = params or ModelParams()
     out = {}
     for lmax in bands:

@@ -45,6 +45,17 @@ class CombinedConfig:
             raise ParameterError("cases must include 'baseline' (the reductions refer to it)")
 
     def spec(self, case: str, speed_kmh: float, k: int) -> RunSpec:
+        """The run of ``case`` at ``speed_kmh`` on Test Track 3 with the ``k``-th seed.
+
+        Parameters
+        ----------
+        case : str
+            "baseline" or a Table 5.1 case (``CASES``).
+        speed_kmh : float
+            [km/h].
+        k : int
+            Seed index: the irregularity seed is ``params.run.seed + k``.
+        """
         p = on_real_profiles(self.params.replace(fda=None), "test-track-3", speed_kmh,
                              self.params.run.seed + k, self.duration_s)
         if case == "baseline":

@@ -199,6 +199,19 @@ def nonlinear_run(car: str, fda: FDAParams | None, u: np.ndarray, step: float,
     Returns rms car-body acceleration [m/s^2] and displacement [m] (about the
     mean), and for an FDA X = sqrt(2) rms(z_pi - z_c) [m] (mean removed) and
     max |z_pi - z_c - mean| [m].
+
+    Parameters
+    ----------
+    car : str
+        The quarter car: "mb1" (Manchester benchmark 1) or "ngt".
+    fda : FDAParams or None
+        The FDA; None: the conventional car.
+    u : numpy.ndarray
+        Rail input [m] at t_k = k ``step``.
+    step : float
+        Time step [s].
+    settle : float
+        Start of the evaluation window [s].
     """
     m = Q.build_quarter_car(car, fda)
     Q.simulate(m, u, step)
@@ -219,7 +232,21 @@ def nonlinear_run(car: str, fda: FDAParams | None, u: np.ndarray, step: float,
 
 
 def nonlinear_mean(car, fda, exc, cfg, inputs) -> dict:
-    """Seed mean of ``nonlinear_run`` (and the per-seed values)."""
+    """Seed mean of ``nonlinear_run`` (and the per-seed values).
+
+    Parameters
+    ----------
+    car : str
+        The quarter car: "mb1" (Manchester benchmark 1) or "ngt".
+    fda : FDAParams or None
+        The FDA; None: the conventional car.
+    exc : SpectrumBand
+        The excitation.
+    cfg : DesignMethodConfig
+        The scenario's settings (seeds, step and settling time).
+    inputs : _Inputs
+        The cached rail inputs per excitation and seed.
+    """
     runs = [nonlinear_run(car, fda, inputs.get(exc, s), cfg.step_s, cfg.settle_s)
             for s in cfg.seeds]
     out = {k: float(np.mean([r[k] for r in runs])) for k in runs[0]}
@@ -233,7 +260,21 @@ def nonlinear_mean(car, fda, exc, cfg, inputs) -> dict:
 
 def quasi_linear_stats(car: str, fda: FDAParams | None, exc: SpectrumBand, speed: float,
                        n: int = 1500) -> dict:
-    """Frequency-domain rms of the car body (and X) with X solved self-consistently."""
+    """Frequency-domain rms of the car body (and X) with X solved self-consistently.
+
+    Parameters
+    ----------
+    car : str
+        The quarter car: "mb1" (Manchester benchmark 1) or "ngt".
+    fda : FDAParams or None
+        The FDA; None: the conventional car (no X).
+    exc : SpectrumBand
+        The excitation (spectrum and wavelength band).
+    speed : float
+        [m/s].
+    n : int
+        Grid points of the rms integrals (``linear.rms_from_psd``).
+    """
     data = L.quarter_car_data(car)
     psd = exc.psd_func()
     if fda is None:
@@ -256,6 +297,19 @@ def consistent_design(car: str, alpha: float, x_of_k, x0: float, cfg: DesignMeth
 
     ``x_of_k(fda)`` returns the amplitude for an FDA with that k_pi (a quasi-linear
     estimate or a nonlinear run). Stops when X changes by less than cfg.x_rtol.
+
+    Parameters
+    ----------
+    car : str
+        The quarter car: "mb1" (Manchester benchmark 1) or "ngt".
+    alpha : float
+        The FDA's area ratio.
+    x_of_k : callable
+        FDAParams -> amplitude X [m].
+    x0 : float
+        The start value of X [m].
+    cfg : DesignMethodConfig
+        The scenario's settings (max_iter, x_rtol).
     """
     data = L.quarter_car_data(car)
     X, hist = x0, []
@@ -283,7 +337,17 @@ def _pct(a, b):
 
 
 def tuned_table(cfg: DesignMethodConfig, nl_ok: bool, inputs: _Inputs) -> list[dict]:
-    """Item 1: tuned k_pi per car and alpha, for the three sources of X."""
+    """Item 1: tuned k_pi per car and alpha, for the three sources of X.
+
+    Parameters
+    ----------
+    cfg : DesignMethodConfig
+        The scenario's settings.
+    nl_ok : bool
+        Whether the Exudyn quarter car is usable (else quasi-linear only).
+    inputs : _Inputs
+        The cached rail inputs per excitation and seed.
+    """
     rows = []
     for car, alphas in cfg.alphas.items():
         data = L.quarter_car_data(car)
@@ -342,7 +406,19 @@ def alpha_iteration(cfg: DesignMethodConfig) -> dict:
 
 def kpi_sweep(cfg: DesignMethodConfig, nl_ok: bool, inputs: _Inputs, tuned: list[dict]
               ) -> dict:
-    """Item 4: rms car body vs k_pi (Fig. 4.19), nonlinear and quasi-linear."""
+    """Item 4: rms car body vs k_pi (Fig. 4.19), nonlinear and quasi-linear.
+
+    Parameters
+    ----------
+    cfg : DesignMethodConfig
+        The scenario's settings.
+    nl_ok : bool
+        Whether the Exudyn quarter car is usable (else quasi-linear only).
+    inputs : _Inputs
+        The cached rail inputs per excitation and seed.
+    tuned : list of dict
+        The rows of ``tuned_table``.
+    """
     out = {}
     for car in cfg.alphas:
         al = SWEEP_ALPHA[car]
@@ -389,7 +465,17 @@ def kpi_sweep(cfg: DesignMethodConfig, nl_ok: bool, inputs: _Inputs, tuned: list
 
 
 def study_rms_table(cfg: DesignMethodConfig, nl_ok: bool, inputs: _Inputs) -> list[dict]:
-    """Item 5: Tables 4.7 / 4.12, conventional vs FDA at the study's k_pi."""
+    """Item 5: Tables 4.7 / 4.12, conventional vs FDA at the study's k_pi.
+
+    Parameters
+    ----------
+    cfg : DesignMethodConfig
+        The scenario's settings.
+    nl_ok : bool
+        Whether the Exudyn quarter car is usable (else quasi-linear only).
+    inputs : _Inputs
+        The cached rail inputs per excitation and seed.
+    """
     rows = []
     for car, (conv_st, fda_st) in STUDY_RMS_ACC.items():
         if car not in cfg.alphas:
@@ -455,7 +541,17 @@ def transfer_curves(cfg: DesignMethodConfig, tuned: list[dict]) -> dict:
 
 def compute(cfg: DesignMethodConfig | None = None, progress: bool = False,
             command: str = "ngt-fullcar design --scenario") -> Result:
-    """Run the scenario; the result holds every table and curve (no files are written)."""
+    """Run the scenario; the result holds every table and curve (no files are written).
+
+    Parameters
+    ----------
+    cfg : DesignMethodConfig or None
+        The settings; None: the defaults (the full run).
+    progress : bool
+        Print a line at each stage.
+    command : str
+        The command line recorded in the result's meta.
+    """
     cfg = cfg or DesignMethodConfig()
     cfg.validate()
     t0 = time.perf_counter()

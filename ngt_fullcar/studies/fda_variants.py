@@ -232,7 +232,19 @@ def _fmu_diff(by, band, name, seed) -> float | None:
 
 
 def analyse(by: dict, cfg: VariantsConfig, confs: dict, seeds: list[int]) -> dict:
-    """The JSON shape of the issue: variants -> bands -> reduction mean, CI, n."""
+    """The JSON shape of the issue: variants -> bands -> reduction mean, CI, n.
+
+    Parameters
+    ----------
+    by : dict
+        (band key, configuration name, seed, FDA mode) -> run summary.
+    cfg : VariantsConfig
+        The study's settings (its bands).
+    confs : dict
+        Configuration name -> FDAParams (``configurations``).
+    seeds : list of int
+        The irregularity seeds.
+    """
     bands = [band_key(b) for b in cfg.bands]
     long_band = bands[-1]
     per_conf = {}

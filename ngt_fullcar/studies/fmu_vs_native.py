@@ -42,7 +42,23 @@ def nrms(x, y) -> float:
 def quarter_car_pairs(car: str = "ngt", variants=("case1", "case2", "case3", "case4", "case5"),
                       duration: float = 20.0, seed: int = 1, step: float = 1e-3,
                       fmu_path=None) -> list[dict]:
-    """Native vs FMU on one quarter car for several FDAs (one shared baseline)."""
+    """Native vs FMU on one quarter car for several FDAs (one shared baseline).
+
+    Parameters
+    ----------
+    car : str
+        The quarter car: "road", "mb1" or "ngt".
+    variants : sequence of str
+        FDA presets (``ngt_fullcar.fda.preset``).
+    duration : float
+        Simulated time of each run [s].
+    seed : int
+        Seed of the irregularity.
+    step : float
+        Time step [s].
+    fmu_path : str or Path, optional
+        The .fmu; None builds / reuses ours.
+    """
     exc = excitation(car)
     t, u, du = input_history(exc, duration, step, seed)
     base = qc.build_quarter_car(car, None)
@@ -78,7 +94,17 @@ def quarter_car_pairs(car: str = "ngt", variants=("case1", "case2", "case3", "ca
 # ---------------------------------------------------------------------------
 
 def full_car_pairs(params: ModelParams, runner: Runner, fmu=None) -> list[dict]:
-    """Native vs FMU on the full car, every Table 5.1 case (the Table 5.2 runs of that seed)."""
+    """Native vs FMU on the full car, every Table 5.1 case (the Table 5.2 runs of that seed).
+
+    Parameters
+    ----------
+    params : ModelParams
+        The runs' parameters (its FDA is replaced by each case's).
+    runner : Runner
+        Runs (or reads from the cache) the runs.
+    fmu : str, optional
+        The FMU file of the FMU runs; None uses ours.
+    """
     base = params.replace(fda=None)
     specs = [RunSpec(base, "baseline", "none")]
     for case in FDA_CASES:
@@ -121,7 +147,19 @@ def passes(row: dict) -> bool:
 
 def compute(runner: Runner, params: ModelParams | None = None, quarter_duration: float = 20.0,
             command: str = "python scenarios/fmu_vs_native.py") -> Result:
-    """Both comparisons (quarter car: the five designs and the NGT quarter-car FDA)."""
+    """Both comparisons (quarter car: the five designs and the NGT quarter-car FDA).
+
+    Parameters
+    ----------
+    runner : Runner
+        Runs (or reads from the cache) the full-car runs.
+    params : ModelParams or None
+        The full car's parameters; None: the defaults.
+    quarter_duration : float
+        Simulated time of each quarter-car run [s].
+    command : str
+        The command line recorded in the result's meta.
+    """
     params = params or ModelParams()
     quarter = quarter_car_pairs("ngt", FDA_CASES + ("ngt-quarter",), quarter_duration)
     full = full_car_pairs(params, runner)

@@ -178,7 +178,19 @@ def _profile_description(p: ModelParams):
 def exudyn_linear(p: ModelParams, v_lo: float, v_hi: float, n: int = 12, tol: float = 1e-3):
     """The linear critical speed of Exudyn's linearization of the profile model [m/s] (None:
     stable over the range), from the largest real part of its eigenvalues below
-    ``MAX_HUNTING_HZ`` over ``n`` speeds from v_lo to v_hi, refined by Brent's method."""
+    ``MAX_HUNTING_HZ`` over ``n`` speeds from v_lo to v_hi, refined by Brent's method.
+
+    Parameters
+    ----------
+    p : ModelParams
+        The car in 3-D with its wheel-rail model.
+    v_lo, v_hi : float
+        The speed range [m/s].
+    n : int
+        Scan points.
+    tol : float
+        Relative tolerance of the critical speed (Brent's method).
+    """
     veh = _profile_description(p)
     model = build_vehicle(veh, p, passive_fda_mode(veh))
     try:

@@ -39,11 +39,11 @@ from .. import linear as L
 from .. import reference
 from ..constants import FDA_CASES, KMH, POSITIONS, SECONDARY_POINTS
 from ..errors import ParameterError
-from ..fda import FDAParams, preset
+from ..fda import ALPHA_MAX, FDAParams, preset
 from ..io import atomic_write_bytes
 from ..parameters import CarbodyParams, ModelParams
 from ..paramtools import read_toml
-from ..runner import Runner
+from ..runner import Runner, dask_client
 from ..simulate import software_versions
 from ..spec import RunSpec, code_version, file_digest
 from ..stats import mean_ci95, reduction
@@ -84,7 +84,17 @@ class Scenario:
 
 def make_scenarios(bands=((3.0, 25.0), (3.0, 70.0), (3.0, 150.0)), speeds=(400.0, 440.0),
                    carbodies=("rigid",)) -> tuple[Scenario, ...]:
-    """Every band x speed x car body; a car body is "rigid" or "flexible-<f>Hz"."""
+    """Every band x speed x car body; a car body is "rigid" or "flexible-<f>Hz".
+
+    Parameters
+    ----------
+    bands : sequence of (float, float)
+        Wavelength bands (lambda_min, lambda_max) [m].
+    speeds : sequence of float
+        Speeds [km/h].
+    carbodies : sequence of str
+        Car bodies: "rigid" or "flexible-<f>Hz" (first bending at f [Hz]).
+    """
     out = []
     for cb in carbodies:
         for v in speeds:
@@ -157,11 +167,17 @@ class OptimizationConfig:
                             ("plunger_force_max_N", self.plunger_force_max_N, 1.0)):
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= lo):
                 raise ParameterError(f"{name} = {v!r} is not allowed: must be a number >= {lo:g}")
-        for name, v, lo in (("pop_size", self.pop_size, 4), ("n_gen", self.n_gen, 1),
-                            ("n_freq", self.n_freq, 50), ("n_verify", self.n_verify, 1),
-                            ("verify_seeds", self.verify_seeds, 2)):
-            if not isinstance(v, int) or isinstance(v, bool) or v < lo:
-                raise ParameterError(f"{name} = {v!r} is not allowed: must be an integer >= {lo}")
+        # [A] upper bounds far above any useful search (a 1000 x 1000 search is 1e6
+        # evaluations, days on 2 cores), so that no size reaches the memory unbounded
+        for name, v, lo, hi in (("pop_size", self.pop_size, 4, 1000),
+                                ("n_gen", self.n_gen, 1, 1000),
+                                ("seed", self.seed, 0, 2 ** 32 - 1),
+                                ("n_freq", self.n_freq, 50, 100_000),
+                                ("n_verify", self.n_verify, 1, 1000),
+                                ("verify_seeds", self.verify_seeds, 2, 100)):
+            if not isinstance(v, int) or isinstance(v, bool) or not lo <= v <= hi:
+                raise ParameterError(f"{name} = {v!r} is not allowed: must be an integer in "
+                                     f"[{lo}, {hi}]")
         v = self.verify_duration_s
         if not (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
                 and 10.0 <= v <= 1000.0):
@@ -213,6 +229,9 @@ def check_bounds(bounds: dict) -> None:
         if name in bounds and not bounds[name][0] > lim:
             raise ParameterError(f"bounds.{name} = {list(bounds[name])} is not allowed: must be "
                                  f"{text} (non-physical)")
+    if bounds["alpha"][1] > ALPHA_MAX:
+        raise ParameterError(f"bounds.alpha = {list(bounds['alpha'])} is not allowed: must be "
+                             f"<= {ALPHA_MAX:g} (see FDAParams.alpha)")
     if "n_per_point" in bounds and not (bounds["n_per_point"][0] >= 1 and bounds["n_per_point"][1] <= 2):
         raise ParameterError(f"bounds.n_per_point = {list(bounds['n_per_point'])} is not allowed: "
                              "must lie in [1, 2] (one or two FDAs per point)")
@@ -285,7 +304,21 @@ _CONTACTS = [f"contact_force_{s}{i}" for i in range(1, 5) for s in "LR"]
 def scenario_response(vehicle, fda: FDAParams | None, s: Scenario, params: ModelParams,
                       n: int) -> dict:
     """Quasi-linear rms at the three floor points, of the wheel forces, stroke and
-    plunger-spring deflection in one scenario (the conventional car for ``fda=None``)."""
+    plunger-spring deflection in one scenario (the conventional car for ``fda=None``).
+
+    Parameters
+    ----------
+    vehicle : VehicleParams
+        The vehicle's parameters.
+    fda : FDAParams or None
+        The FDA at every secondary point; None: the conventional car.
+    s : Scenario
+        The wavelength band, speed and car body.
+    params : ModelParams
+        The track spectra, track model and contact.
+    n : int
+        Frequency points of the quasi-linear model.
+    """
     pv, pc = _psds(params)
     sp = s.speed_kmh / KMH
     cb = carbody_of(s)
@@ -324,7 +357,17 @@ def _vehicle(params: ModelParams, x: dict):
 
 
 def evaluate_design(x: dict, cfg: OptimizationConfig, baselines: dict) -> dict:
-    """Objectives, constraint values and the per-scenario quasi-linear reductions."""
+    """Objectives, constraint values and the per-scenario quasi-linear reductions.
+
+    Parameters
+    ----------
+    x : dict
+        The design: variable name -> value (the names of ``cfg.bounds``).
+    cfg : OptimizationConfig
+        The scenarios, robust measure and constraints.
+    baselines : dict
+        The conventional car per scenario name (``baselines``).
+    """
     fda, n_pp = design_fda(x)
     veh = _vehicle(cfg.params, x)
     ratios = {o: [] for o in OBJECTIVES}
@@ -405,9 +448,8 @@ def search(cfg: OptimizationConfig, base: dict, jobs: int = 1, scheduler: str | 
 
     runner, pool, client = None, None, None
     if scheduler:
-        from dask.distributed import Client
         from pymoo.parallelization import DaskParallelization
-        client = Client(scheduler)
+        client = dask_client(scheduler)
         runner = DaskParallelization(client)
     elif jobs > 1:
         import multiprocessing
@@ -517,7 +559,19 @@ def _fda_entry(fda_like: dict) -> dict:
 
 def compute(cfg: OptimizationConfig, runner: Runner, checkpoint: Path | None = None,
             progress: bool = True) -> Result:
-    """Search, then verify in the time domain (cached runs reused)."""
+    """Search, then verify in the time domain (cached runs reused).
+
+    Parameters
+    ----------
+    cfg : OptimizationConfig
+        The search and its verification.
+    runner : Runner
+        Runs the time-domain verification; its jobs and scheduler run the search.
+    checkpoint : Path, optional
+        The search's checkpoint file (see ``search``); None: none.
+    progress : bool
+        Show the search's progress bar.
+    """
     base = baselines(cfg)
     found = search(cfg, base, runner.jobs, getattr(runner, "scheduler", None), checkpoint, progress)
     X, F = found["X"], found["F"]

@@ -11,7 +11,17 @@ from .base import Result
 
 
 def specs(spec: RunSpec, name: str, values: list) -> list[RunSpec]:
-    """The runs of the sweep (each value checked for type and range)."""
+    """The runs of the sweep (each value checked for type and range).
+
+    Parameters
+    ----------
+    spec : RunSpec
+        The run the sweep varies.
+    name : str
+        The parameter, ``SECTION.NAME``.
+    values : list
+        Its values.
+    """
     return [apply_setting(spec, name, v) for v in values]
 
 
@@ -20,6 +30,19 @@ def compute(spec: RunSpec, name: str, values: list, runner: Runner,
     """One run of ``spec`` per value of ``name`` (SECTION.NAME), plus the baseline of that seed.
 
     Every value is checked (type and range) before any run starts.
+
+    Parameters
+    ----------
+    spec : RunSpec
+        The run the sweep varies.
+    name : str
+        The parameter, ``SECTION.NAME``.
+    values : list
+        Its values.
+    runner : Runner
+        Runs (or reads from the cache) the runs.
+    command : str
+        The command line recorded in the result's meta.
     """
     runs = specs(spec, name, values)
     base = RunSpec(spec.params.replace(fda=None), "baseline", "none")

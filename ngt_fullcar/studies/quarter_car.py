@@ -122,7 +122,21 @@ CAR_TITLES = {"road": "road car (Table 3.1), 54 km/h", "mb1": "Manchester benchm
 
 def input_history(exc: SpectrumBand, duration: float, step: float, seed: int,
                   fade_in: float = 2.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(t, u, u') on t_k = k step: the profile at s = v t, faded in over ``fade_in`` s."""
+    """(t, u, u') on t_k = k step: the profile at s = v t, faded in over ``fade_in`` s.
+
+    Parameters
+    ----------
+    exc : SpectrumBand
+        The spectrum, wavelength band and speed.
+    duration : float
+        Simulated time [s].
+    step : float
+        Time step [s]; v step must be <= lambda_min / 4.
+    seed : int
+        Seed of the random profile.
+    fade_in : float
+        Duration of the raised-cosine fade-in [s].
+    """
     n = int(round(duration / step)) + 1
     dx = exc.speed * step
     if dx > exc.lambda_min / 4:
@@ -262,6 +276,17 @@ def quasi_linear_reduction(car: str, variant: str, exc: SpectrumBand | None = No
     sigma_rel (Brent; ``ngt_fullcar.design.random_amplitude`` for the rail cars),
     then the frequency-domain rms of the linear quarter car (rail: on track B, rigid
     contact; road: ``ngt_fullcar.linear.road_quarter_car``).
+
+    Parameters
+    ----------
+    car : str
+        "road", "mb1" or "ngt".
+    variant : str
+        The FDA preset (one of ``VARIANTS[car]``).
+    exc : SpectrumBand or None
+        The excitation; None: ``excitation(car)``.
+    k_pi_factor : float
+        Factor on the preset's k_pi.
     """
     exc = exc or excitation(car)
     fda = preset(variant)
@@ -323,11 +348,25 @@ def compute(seeds=tuple(range(1, 11)), k_pi_factors=(0.5, 1.0, 2.0), duration: f
 
     Parameters
     ----------
-    seeds : Monte-Carlo seeds (common random numbers); ``table_seed`` (default the first)
-        gives the table row
-    k_pi_factors : the NGT k_pi sensitivity (factors on the study's 6700 N/m), run with
-        the first of ``configs``
-    configs : excitation configurations (``EXCITATION_CONFIGS``); the first is the table's
+    seeds : sequence of int
+        Monte-Carlo seeds (common random numbers).
+    k_pi_factors : sequence of float
+        The NGT k_pi sensitivity (factors on the study's 6700 N/m), run with
+        the first of ``configs``.
+    duration : float
+        Simulated time of each run [s].
+    step : float
+        Time step [s].
+    contact : {"rigid", "spring"}
+        How the irregularity enters between wheel and rail (rail cars).
+    workers : int
+        Processes running the simulations (1: in this process).
+    table_seed : int or None
+        The seed that gives the table row (one of ``seeds``); None: the first.
+    configs : sequence of str
+        Excitation configurations (``EXCITATION_CONFIGS``); the first is the table's.
+    command : str
+        The command line recorded in the result's meta.
     """
     seeds = [check_seed(s) for s in seeds]
     if not seeds:

@@ -68,7 +68,23 @@ def on_real_profiles(base: ModelParams, layout: str, speed_kmh: float, seed: int
                      duration: float, friction: float = 0.4) -> ModelParams:
     """``base`` as the car in 3-D on new S1002 wheels and 60E1 rails with Polach's creep,
     on ``layout`` at ``speed_kmh`` [km/h] with irregularity ``seed`` for ``duration`` [s]
-    (the runs of the safety, yaw-FDA and combined studies)."""
+    (the runs of the safety, yaw-FDA and combined studies).
+
+    Parameters
+    ----------
+    base : ModelParams
+        The parameters to start from.
+    layout : str
+        The track layout (e.g. "test-track-3").
+    speed_kmh : float
+        [km/h].
+    seed : int
+        Seed of the irregularity.
+    duration : float
+        Simulated time [s].
+    friction : float
+        Wheel-rail friction coefficient [-].
+    """
     return ModelParams.from_dict(
         {"run": {"speed": speed_kmh / KMH, "seed": seed, "duration": duration},
          "lateral": {"model": "3d"}, "track": {"layout": layout},

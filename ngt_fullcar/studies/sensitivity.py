@@ -105,7 +105,17 @@ def floor_spectra(sysm: L.LinearSystem, speed: float, lambda_min: float, lambda_
 
 
 def psd_per_hz(spec: dict, position: str, speed: float) -> tuple[np.ndarray, np.ndarray]:
-    """(f [Hz], one-sided temporal PSD [(m/s^2)^2/Hz]) of a position: S_f = S_Omega 2 pi / v."""
+    """(f [Hz], one-sided temporal PSD [(m/s^2)^2/Hz]) of a position: S_f = S_Omega 2 pi / v.
+
+    Parameters
+    ----------
+    spec : dict
+        Floor spectra (``floor_spectra``).
+    position : str
+        "front", "centre" or "rear".
+    speed : float
+        The speed of the spectra [m/s].
+    """
     return spec["f_Hz"], spec["S_Omega"][position] * 2 * np.pi / speed
 
 
@@ -163,6 +173,17 @@ def compute(cfg: SensitivityConfig | None = None, exudyn_reference: dict | None 
 
     ``exudyn_reference`` is the time-domain baseline of Table 5.2 for the comparison
     column: ``{"rms_m_s2": {position: ...}, "wz_centre": ..., "source": "..."}``.
+
+    Parameters
+    ----------
+    cfg : SensitivityConfig or None
+        The grid; None: the defaults.
+    exudyn_reference : dict or None
+        The time-domain baseline (above), or None (no comparison).
+    progress : bool
+        Print a line at each stage.
+    command : str
+        The command line recorded in the result's meta.
     """
     cfg = cfg or SensitivityConfig()
     t0 = time.perf_counter()

@@ -97,7 +97,17 @@ def at_speed(p: ModelParams, speed: float) -> ModelParams:
 
 
 def time_domain_growth(p: ModelParams, speed: float, duration: float) -> float:
-    """The growth rate [1/s] of the wheelsets' lateral motion on ideal track at ``speed``."""
+    """The growth rate [1/s] of the wheelsets' lateral motion on ideal track at ``speed``.
+
+    Parameters
+    ----------
+    p : ModelParams
+        The car in 3-D (``vehicle_params``).
+    speed : float
+        [m/s].
+    duration : float
+        Simulated time [s].
+    """
     q = at_speed(p, speed)
     t, y = ideal_track_response(describe(q), q, duration)
     return growth_rate(t, y[:, 0])
@@ -111,6 +121,19 @@ def time_domain_critical_speed(p: ModelParams, v_guess: float | None, v_max: flo
     stable at ``v_max``), then Brent's method. Returns ``{"critical_speed_kmh",
     "growth_rates"}``; ``critical_speed_kmh`` is None when the car is stable up to
     ``v_max`` (``stable_to_kmh`` then says so).
+
+    Parameters
+    ----------
+    p : ModelParams
+        The car in 3-D (``vehicle_params``).
+    v_guess : float or None
+        The linear critical speed [m/s]; None: the car is linearly stable to ``v_max``.
+    v_max : float
+        The top of the speed range [m/s].
+    duration : float
+        Simulated time of each run [s].
+    rtol : float
+        Relative tolerance of the critical speed (Brent's method).
     """
     seen: dict = {}
 
@@ -179,7 +202,19 @@ def yaw_fda_linearization(fda, lt, suffix: str, c_parallel: float) -> dict:
     conventional damper in parallel (``c_parallel``), c is the sum and ``c_fda_<suffix>``
     the FDA's share. M_f is b [[1, -1], [-1, 1]] plus the masses ``m_<suffix>`` on the
     plunger (m_pi + m_F alpha (1 + 2 beta)) and ``m_car_<suffix>`` on the frame
-    (m_F (1 - alpha), negative: the fluid's lever)."""
+    (m_F (1 - alpha), negative: the fluid's lever).
+
+    Parameters
+    ----------
+    fda : FDAParams
+        The yaw or lateral FDA.
+    lt : LateralParams
+        The lateral data (where and how the loss is linearized).
+    suffix : str
+        "yd" (yaw) or "ld" (lateral): the suffix of the keys.
+    c_parallel : float
+        Damping of a conventional damper in parallel [N s/m] (0: none).
+    """
     c_fda = lt.fda_linear_damping(fda)
     return {f"b_{suffix}": fda.inerter_constant, f"c_{suffix}": c_fda + c_parallel,
             f"c_fda_{suffix}": c_fda, f"k_{suffix}": fda.k_pi,

@@ -143,7 +143,17 @@ def stem_for(params: ModelParams) -> str:
 
 
 def analyse(summaries: list[dict], modes: list[str], report_seed: int) -> dict:
-    """Rows of the table (the report seed) and the statistics over all seeds."""
+    """Rows of the table (the report seed) and the statistics over all seeds.
+
+    Parameters
+    ----------
+    summaries : list of dict
+        The runs' summaries (None entries are skipped).
+    modes : list of str
+        The FDA implementations of the table ("native", "fmu").
+    report_seed : int
+        The seed of the table rows.
+    """
     by = {(s["case"], s["fda"], s["seed"]): s for s in summaries if s is not None}
     seeds = sorted({k[2] for k in by})
     rows, stats = [], {}

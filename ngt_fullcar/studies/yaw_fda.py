@@ -130,7 +130,17 @@ class YawStudyConfig:
 
 def with_yaw_damper(p: ModelParams, yaw_damper: str, fda: FDAParams | None) -> ModelParams:
     """``p`` as the car in 3-D (no secondary FDA) with ``yaw_damper`` and, for the FDA
-    layouts, the yaw FDA ``fda``."""
+    layouts, the yaw FDA ``fda``.
+
+    Parameters
+    ----------
+    p : ModelParams
+        The parameters to start from.
+    yaw_damper : str
+        "conventional", "fda" or "fda+conventional" (``parameters.YAW_DAMPERS``).
+    fda : FDAParams or None
+        The yaw FDA per side; None: ``p``'s yaw FDA is kept.
+    """
     p = p.replace(lateral=p.lateral.replace(model="3d", yaw_damper=yaw_damper), fda=None)
     return p if fda is None else p.replace(yaw_fda=fda)
 

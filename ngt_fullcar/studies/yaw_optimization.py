@@ -173,7 +173,20 @@ def _layout(fda: FDAParams | None) -> str:
 
 def design_params(cfg: YawOptConfig, fda: FDAParams | None, conicity: float,
                   amplitude: float | None = None) -> ModelParams:
-    """The car in 3-D with ``fda`` in the yaw damper's place (None: the conventional car)."""
+    """The car in 3-D with ``fda`` in the yaw damper's place (None: the conventional car).
+
+    Parameters
+    ----------
+    cfg : YawOptConfig
+        The study's settings (its ``params``).
+    fda : FDAParams or None
+        The yaw FDA; None: the conventional car.
+    conicity : float
+        The equivalent conicity [-].
+    amplitude : float or None
+        Stroke amplitude of the loss's linearization [m]; None: the stated
+        ``lateral.fda_linear_amplitude``.
+    """
     p = with_yaw_damper(cfg.params, _layout(fda), fda)
     lt = p.lateral if amplitude is None else p.lateral.replace(fda_linear_amplitude=amplitude)
     return p.replace(lateral=lt, wheelrail=p.wheelrail.replace(conicity=conicity))
@@ -181,7 +194,17 @@ def design_params(cfg: YawOptConfig, fda: FDAParams | None, conicity: float,
 
 def critical_speed_kmh(veh, grid=SPEED_GRID_KMH, iters: int = 6) -> float:
     """The lowest speed of the grid's first unstable interval, bisected ``iters`` times
-    [km/h]; the grid's top when stable on it, its bottom when unstable there."""
+    [km/h]; the grid's top when stable on it, its bottom when unstable there.
+
+    Parameters
+    ----------
+    veh : Vehicle
+        The car in 3-D (``ngt_fullcar.vehicle.describe``).
+    grid : sequence of float
+        The coarse speed grid [km/h], increasing.
+    iters : int
+        Bisection steps in the first unstable interval.
+    """
     prev = None
     for v in grid:
         if max_real_part(veh, v / KMH) >= 0:
@@ -234,7 +257,17 @@ def baselines(cfg: YawOptConfig) -> dict:
 
 
 def evaluate_design(x: dict, cfg: YawOptConfig, base: dict) -> dict:
-    """Objectives, constraints and the linear numbers of one design."""
+    """Objectives, constraints and the linear numbers of one design.
+
+    Parameters
+    ----------
+    x : dict
+        The design: variable name -> value (the names of ``DEFAULT_BOUNDS``).
+    cfg : YawOptConfig
+        The study's settings and constraints.
+    base : dict
+        The conventional car (``baselines``).
+    """
     fda = design_fda(x)
     crit = {lam: critical_speed_kmh(describe(design_params(cfg, fda, lam, cfg.robust_amplitude)))
             for lam in SEARCH_CONICITIES}
@@ -298,7 +331,19 @@ def _verify_specs(cfg: YawOptConfig, fda: FDAParams | None) -> list[tuple]:
 
 def compute(cfg: YawOptConfig, runner: Runner, checkpoint: Path | None = None,
             progress: bool = True) -> Result:
-    """Search, then verify the chosen designs and the presets in the time domain."""
+    """Search, then verify the chosen designs and the presets in the time domain.
+
+    Parameters
+    ----------
+    cfg : YawOptConfig
+        The search and its verification.
+    runner : Runner
+        Runs the time-domain verification; its jobs and scheduler run the search.
+    checkpoint : Path, optional
+        The search's checkpoint file (see ``optimization.search``); None: none.
+    progress : bool
+        Show the search's progress bar.
+    """
     base = baselines(cfg)
     found = search(cfg, base, runner.jobs, getattr(runner, "scheduler", None), checkpoint,
                    progress, make_problem=_make_problem, stamp=fingerprint(cfg))

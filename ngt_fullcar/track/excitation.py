@@ -303,6 +303,13 @@ class RailInputs:
         With ``lateral`` (the car in 3-D) further columns follow: per wheelset the lateral
         track position and its rate (y_r, y_r' pairs), the curvature at the car-body
         centre and at each of ``curve_x``.
+
+        Parameters
+        ----------
+        k0, k1 : int
+            The first step and one past the last (k1 is clipped to ``n_steps + 1``).
+        rates : bool
+            Also the rates [m/s].
         """
         return self.at(np.arange(k0, min(k1, self.n_steps + 1)), rates)
 
@@ -353,6 +360,27 @@ class RailInputs:
 def rail_inputs(track: TrackParams, wheel_x, speed: float, duration: float, seed: int,
                 n_steps: int, step: float, fade_in: float, semi_width: float):
     """All rail heights and rates of a run at once (see ``RailInputs``).
+
+    Parameters
+    ----------
+    track : TrackParams
+        Spectra, band, spacing, layout, the geometry/irregularity switches and start_x.
+    wheel_x : array_like
+        Wheel(set) positions along the car from the car-body centre, forward positive [m].
+    speed : float
+        Running speed [m/s], > 0.
+    duration : float
+        Simulated time [s], > 0.
+    seed : int
+        Irregularity seed (integer >= 0).
+    n_steps : int
+        Number of time steps n (the grid t_k = k step has n + 1 points).
+    step : float
+        Time step [s].
+    fade_in : float
+        Duration of the raised-cosine fade-in of the irregularities [s].
+    semi_width : float
+        Contact-point half distance b [m].
 
     Returns
     -------

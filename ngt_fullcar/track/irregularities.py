@@ -136,8 +136,10 @@ def random_profile(x, psd: str = "vertical-high", lambda_min: float = 3.0,
     ----------
     x : array_like
         Uniformly spaced, increasing positions [m], at least 2.
-    psd, lambda_min, lambda_max :
-        Spectrum name and wavelength band [m].
+    psd : str
+        ERRI B176 spectrum name (``ngt_fullcar.parameters.PSD_NAMES``).
+    lambda_min, lambda_max : float
+        Wavelength band [m].
     seed : int
         Seed of ``numpy.random.default_rng``; same seed, same profile (bit-identical).
 
@@ -198,16 +200,6 @@ class RailIrregularities:
     def right(self) -> np.ndarray:
         """Right rail z_v - b phi [m]."""
         return self.vertical - self.semi_width * self.crosslevel
-
-    @property
-    def d_left(self) -> np.ndarray:
-        """Slope of the left rail [-]."""
-        return self.d_vertical + self.semi_width * self.d_crosslevel
-
-    @property
-    def d_right(self) -> np.ndarray:
-        """Slope of the right rail [-]."""
-        return self.d_vertical - self.semi_width * self.d_crosslevel
 
 
 def rail_irregularities(track: TrackParams, seed: int, length: float = SYNTHESIS_LENGTH,

@@ -111,6 +111,15 @@ def band_variance(name: str, lambda_min: float, lambda_max: float, n: int = 2000
     The integral of S(Omega) dOmega over [2 pi/lambda_max, 2 pi/lambda_min]
     (composite Simpson on a logarithmic grid, relative error < 1e-8 for these
     smooth spectra).
+
+    Parameters
+    ----------
+    name : str
+        ERRI B176 spectrum name (``erri_psd``).
+    lambda_min, lambda_max : float
+        The wavelength band [m], 0 < lambda_min < lambda_max.
+    n : int
+        Points of the logarithmic grid.
     """
     check_positive("lambda_min", lambda_min)
     check_positive("lambda_max", lambda_max)

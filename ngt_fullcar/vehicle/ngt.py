@@ -331,7 +331,17 @@ def contact_tables(params: ModelParams, load: float):
 
 
 def centred_creep(tab, load: float, E: float, nu: float):
-    """Kalker's coefficients of the centred wheelset at the static load, from the tables."""
+    """Kalker's coefficients of the centred wheelset at the static load, from the tables.
+
+    Parameters
+    ----------
+    tab : DynamicTables
+        The wheel-rail tables (``ngt_fullcar.profiles.dynamic.profile_tables``).
+    load : float
+        The static normal load of one wheel [N].
+    E, nu : float
+        Young's modulus [Pa] and Poisson's ratio of wheel and rail.
+    """
     i = int(round(-tab.y0 / tab.dy))
     G = E / (2 * (1 + nu))
     scale = load ** (1.0 / 3.0)

@@ -11,7 +11,19 @@ from .base import BuildContext
 
 
 def bump_force(d, gap: float, k: float, m=ESYM):
-    """The bump stop's force law k (|d| - gap)+ sign(d) (``m``: the math of the expression)."""
+    """The bump stop's force law k (|d| - gap)+ sign(d) (``m``: the math of the expression).
+
+    Parameters
+    ----------
+    d : float or symbolic expression
+        The connector's displacement [m].
+    gap : float
+        The free travel before the stop engages [m].
+    k : float
+        The stop's stiffness [N/m].
+    m : module
+        Provides ``max``, ``abs`` and ``sign`` (default Exudyn's symbolic math).
+    """
     return k * m.max(m.abs(d) - gap, 0.0) * m.sign(d)
 
 

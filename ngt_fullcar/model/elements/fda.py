@@ -109,7 +109,21 @@ class _FixedAlphaTask(StepTask):
 
 
 def tasks(model, fmu, step: float, n_steps: int, symbolic: bool) -> list[StepTask]:
-    """The step work of the model's FDAs for one run (the FMU path: ``fmu`` or ours)."""
+    """The step work of the model's FDAs for one run (the FMU path: ``fmu`` or ours).
+
+    Parameters
+    ----------
+    model : FullCarModel
+        The built car (its ``fda_points``, ``fda_mode``, ``fdas``).
+    fmu : path or None
+        The FDA FMU of an ``fda_mode="fmu"`` run (None: ours).
+    step : float
+        The time step [s].
+    n_steps : int
+        Steps of the run.
+    symbolic : bool
+        Whether the model's user functions are symbolic.
+    """
     pts = model.fda_points
     if not pts:
         return []

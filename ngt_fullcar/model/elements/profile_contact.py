@@ -134,7 +134,17 @@ class ContactBank:
 
     def series(self, i: int, q: np.ndarray, qd: np.ndarray, u: np.ndarray):
         """The law of wheelset i over samples: q, qd (n, 8), u (n, 7) -> forces (n, 8),
-        diag (n, 2, ND)."""
+        diag (n, 2, ND).
+
+        Parameters
+        ----------
+        i : int
+            The wheelset's index in the bank.
+        q, qd : (n, 8) arrays
+            Its coordinates and rail heights (displacements), and their rates, per sample.
+        u : (n, 7) array
+            Its inputs per sample (as in ``ngt_fullcar.profiles.law.wheelset_forces``).
+        """
         n = len(q)
         q, qd, u = (np.ascontiguousarray(a, dtype=float) for a in (q, qd, u))
         out, diag = np.zeros((n, NQ)), np.zeros((n, 2, ND))

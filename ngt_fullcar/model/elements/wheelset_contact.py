@@ -127,6 +127,20 @@ def normal_force(e: WheelsetContact, s: float, q, qd, w, wd, y_r, yd_r, m=math):
     static offset) gives N = load - k (d_z - w) + k s lam (d_y - y_r) (+ damping on the
     rates), acting up on the wheel point and down on the rail.
 
+    Parameters
+    ----------
+    e : WheelsetContact
+        The contact element.
+    s : float
+        +1 the left wheel, -1 the right one.
+    q, qd : sequences of 7
+        Coordinates and velocities (displacements from the reference).
+    w, wd, y_r, yd_r
+        The inputs: rail height [m] and rate [m/s], the track's lateral position [m] and
+        rate [m/s].
+    m : module
+        The math of the expression: ``math``/``numpy`` or Exudyn's symbolic module.
+
     Returns
     -------
     (forces, N): the 7 generalized forces on [X, Y, Z, phi, theta, psi, z_rail] and N [N].
@@ -160,6 +174,17 @@ def _complex_step(f, z0: np.ndarray, h: float = 1e-30) -> np.ndarray:
 
 def rest_linearization(e: WheelsetContact, s: float, speed: float, x_ws: float):
     """The linearization of ``wheel_forces`` less ``normal_force`` about the reference.
+
+    Parameters
+    ----------
+    e : WheelsetContact
+        The contact element.
+    s : float
+        +1 the left wheel, -1 the right one.
+    speed : float
+        Running speed v [m/s].
+    x_ws : float
+        The wheelset's position along the car [m].
 
     Returns
     -------
