@@ -59,7 +59,7 @@ def _params(ctx: Context, duration: float | None = None) -> ModelParams:
 
 def step_quarter(ctx: Context) -> list[Path]:
     kw = dict(seeds=(1, 2), duration=20.0) if ctx.quick else {}
-    res = quarter_car.compute(workers=ctx.runner.jobs, command=ctx.command, **kw)
+    res = quarter_car.compute(runner=ctx.runner, command=ctx.command, **kw)
     return r_quarter.write(res, ctx.out)
 
 

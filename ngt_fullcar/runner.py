@@ -511,13 +511,81 @@ class Runner:
                             "not run it: run the study again")
         return compute(spec, self.cache, True)
 
+    def map(self, fn, items: Sequence, desc: str = "runs") -> list:
+        """``[fn(item) for item in items]`` on this runner's workers, in order.
+
+        For work that is not a ``RunSpec`` (the quarter cars): the same processes (spawned,
+        dying with their parent), progress bar, Ctrl-C handling and broken-pool teardown
+        as ``run``, a Dask cluster with ``scheduler``; nothing is cached. A worker that
+        dies costs its item one retry in a fresh pool; a second death is RunFailed.
+
+        Parameters
+        ----------
+        fn : callable
+            A module-level function of one item (it is sent to the worker processes).
+        items : sequence
+            The work; each item must pickle.
+        desc : str
+            The progress bar's label.
+        """
+        items = list(items)
+        out: dict[int, object] = {}
+        bar = tqdm(total=len(items), unit="run", desc=desc) if self.progress and items else None
+        try:
+            if self.scheduler is not None and items:
+                client = self.scheduler if hasattr(self.scheduler, "submit") else \
+                    dask_client(self.scheduler)
+                futs = {client.submit(fn, it, pure=False): i for i, it in enumerate(items)}
+                for fut in _completed_or_stalled(client, list(futs), self.stall_s):
+                    out[futs[fut]] = fut.result()
+                    if bar is not None:
+                        bar.update()
+            elif self.jobs == 1 or len(items) <= 1:
+                for i, it in enumerate(items):
+                    out[i] = fn(it)
+                    if bar is not None:
+                        bar.update()
+            else:
+                attempts = dict.fromkeys(range(len(items)), 0)
+                while len(out) < len(items):
+                    died = self._map_round(fn, items, out, bar)
+                    for i in died:
+                        attempts[i] += 1
+                        if attempts[i] >= 2:
+                            raise RunFailed(f"{desc} item {i + 1} of {len(items)} failed twice: "
+                                            "its worker process died (killed or out of memory)")
+        finally:
+            if bar is not None:
+                bar.close()
+        return [out[i] for i in range(len(items))]
+
+    def _map_round(self, fn, items: list, out: dict, bar) -> list[int]:
+        """One pool over the items not yet in ``out``; returns the items in flight when a
+        worker died (each is charged: a map item holds no lock that names its worker)."""
+        todo = [i for i in range(len(items)) if i not in out]
+        with self._pool(min(self.jobs, len(todo))) as (pool, state):
+            futs = state["futs"]
+            with _sigint_blocked():
+                futs.update({pool.submit(fn, items[i]): i for i in todo})
+            while futs:
+                done, _ = wait(list(futs), return_when=FIRST_COMPLETED)
+                for fut in done:
+                    i = futs.pop(fut)
+                    try:
+                        out[i] = fut.result()
+                    except BrokenProcessPool:
+                        state["broken"] = True
+                        return [i] + [j for f, j in futs.items() if f.running()]
+                    if bar is not None:
+                        bar.update()
+            return []
+
     # ------------------------------------------------------------------ pools
     def _run_pool(self, todo: dict, want: dict, results: dict, bar) -> None:
-        ctx = mp.get_context("spawn")  # a clean interpreter per worker: Exudyn state is global
         attempts = {k: 0 for k in todo}
         pending = dict(todo)
         while pending:
-            broken = self._pool_round(ctx, pending, want, results, attempts, bar)
+            broken = self._pool_round(pending, want, results, attempts, bar)
             if broken is None:
                 break
             # the pool broke: charge the runs whose worker died, resubmit the rest
@@ -528,15 +596,37 @@ class Runner:
                                     "twice: its worker process died (killed or out of memory); "
                                     f"{len(results)} finished runs are kept in the cache")
 
-    def _pool_round(self, ctx, pending: dict, want: dict, results: dict, attempts: dict,
+    @contextlib.contextmanager
+    def _pool(self, n: int):
+        """A pool of ``n`` spawned workers and its futures ``{future: item}``; stopped on
+        every way out. Set ``state["broken"]`` when a worker died: the pool is then torn
+        down, never waited on (its siblings may wait for ever on a lock the dead one held)."""
+        # spawn: a clean interpreter per worker (Exudyn's state is global)
+        pool = ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("spawn"),
+                                   initializer=_worker_init, initargs=(os.getpid(),))
+        state = {"futs": {}, "broken": False}
+        try:
+            yield pool, state
+        except BaseException:
+            # Ctrl-C, SIGTERM, an error here: stop the workers; shutdown(wait=True) below
+            # then joins the pool's own thread (waiting for the workers to die first makes
+            # Python 3.11's pool thread fail on the cancelled futures)
+            for f in state["futs"]:
+                f.cancel()
+            _terminate(pool)
+            raise
+        finally:
+            if state["broken"]:
+                _terminate(pool, join_s=POOL_JOIN_S)
+                pool.shutdown(wait=False, cancel_futures=True)
+            else:
+                pool.shutdown(wait=True, cancel_futures=True)
+
+    def _pool_round(self, pending: dict, want: dict, results: dict, attempts: dict,
                     bar) -> list[str] | None:
         """Submit ``pending``; None when all finished, else the keys whose worker died."""
-        workers = min(self.jobs, len(pending))
-        pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx,
-                                   initializer=_worker_init, initargs=(os.getpid(),))
-        futs = {}
-        broken = False
-        try:
+        with self._pool(min(self.jobs, len(pending))) as (pool, state):
+            futs = state["futs"]
             with _sigint_blocked():  # submit() starts the worker processes
                 for k, s in pending.items():
                     futs[pool.submit(_worker_task, s.to_dict(), str(self.cache.root), want[k])] = k
@@ -547,9 +637,8 @@ class Runner:
                     try:
                         fut.result()
                     except BrokenProcessPool:
-                        # a worker died, busy or idle: its siblings may wait forever on a
-                        # lock it held, so the pool is torn down, never waited on
-                        broken = True
+                        # a worker died, busy or idle: the pool is torn down
+                        state["broken"] = True
                         futs[fut] = k
                         return self._culprits(futs, pending)
                     res = self.cache.load(k, want[k])
@@ -561,20 +650,6 @@ class Runner:
                     if bar is not None:
                         bar.update()
             return None
-        except BaseException:
-            # Ctrl-C, SIGTERM, an error here: stop the workers; shutdown(wait=True) below
-            # then joins the pool's own thread (waiting for the workers to die first makes
-            # Python 3.11's pool thread fail on the cancelled futures)
-            for f in futs:
-                f.cancel()
-            _terminate(pool)
-            raise
-        finally:
-            if broken:
-                _terminate(pool, join_s=POOL_JOIN_S)
-                pool.shutdown(wait=False, cancel_futures=True)
-            else:
-                pool.shutdown(wait=True, cancel_futures=True)
 
     def _culprits(self, futs: dict, pending: dict) -> list[str]:
         """Keys of the unfinished runs whose lock holder is dead (the killed worker's)."""

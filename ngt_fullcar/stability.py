@@ -61,7 +61,7 @@ def _kept(lam: np.ndarray) -> np.ndarray:
 
 
 def max_real_part(veh: Vehicle, speed: float) -> float:
-    """The largest real part of :func:`eigen`'s eigenvalues at ``speed`` [m/s], without the
+    """The largest real part of ``eigen``'s eigenvalues at ``speed`` [m/s], without the
     mode shapes (eigenvalues only: what a search over designs needs).
 
     Parameters

@@ -70,3 +70,22 @@ def assert_page_works(info: dict) -> None:
     assert info["n_anchors"] > 0, "a page without navigation"
     assert not info["missing_anchors"], info["missing_anchors"]
     assert not info["errors"], info["errors"]
+
+
+def die_once(marker: str) -> int:
+    """For ``Runner.map``'s tests: kill this process the first time (``marker`` does not
+    exist yet), else return 42."""
+    import os
+    import signal
+    from pathlib import Path
+    if not Path(marker).exists():
+        Path(marker).write_text("died")
+        os.kill(os.getpid(), signal.SIGKILL)
+    return 42
+
+
+def die_always(_) -> None:
+    """For ``Runner.map``'s tests: kill this process."""
+    import os
+    import signal
+    os.kill(os.getpid(), signal.SIGKILL)

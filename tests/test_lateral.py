@@ -881,3 +881,24 @@ def test_the_linear_model_sees_the_equivalent_cone_of_a_profile_contact():
         ("contact_0", "ws1", "track0", ("rail_0l", "rail_0r"), "lateral_0")
     assert (wc.lam, wc.r0, wc.b0, wc.k, wc.c, wc.load) == (0.173, 0.451, 0.749, 1.3e9, 2.0e5, 7.7e4)
     assert (wc.f11, wc.f22, wc.f23, wc.f33, wc.spin) == (9.1e6, 8.2e6, 1.1e4, 2.2e3, True)
+
+
+@pytest.mark.parametrize("speed_kmh, c_yd", [(250.0, None), (400.0, 0.0)])
+def test_max_real_part_is_exudyns_least_damped_eigenvalue(speed_kmh, c_yd):
+    """``stability.max_real_part`` (the search's eigenvalues-only measure, from the linear
+    interpreter) against the least damped eigenvalue of Exudyn's own linearization of the
+    same car, within 1e-4 of the largest modulus (as the eigenvalue comparison above): the
+    NGT car at 250 km/h (stable), and without its yaw dampers at 400 km/h, where it hunts."""
+    from ngt_fullcar.stability import max_real_part
+    v = speed_kmh / 3.6
+    lat = {"model": "3d", **({} if c_yd is None else {"c_yd": c_yd})}
+    p = ModelParams.from_dict({"lateral": lat, "run": {"speed": v},
+                               "track": {"layout": "straight"}})
+    m = build_full_car(p)
+    try:
+        ex = m.damped_eigenvalues()
+    finally:
+        m.release()
+    got = max_real_part(describe(p), v)
+    assert_allclose(got, ex[0].real, atol=1e-4 * np.abs(ex).max())
+    assert (got > 0) == (c_yd == 0.0), got

@@ -225,7 +225,7 @@ def test_level_matching_scale_from_independent_model(car):
 # --------------------------------------------------------------------------
 
 def test_scenario_writes_tables(tmp_path):
-    result = study.compute(seeds=(1, 2), k_pi_factors=(1.0, 2.0), duration=12.0, workers=1,
+    result = study.compute(seeds=(1, 2), k_pi_factors=(1.0, 2.0), duration=12.0,
                            configs=("matched",))
     render_quarter.write(result, tmp_path)
     doc = result.to_dict()

@@ -41,3 +41,20 @@ def test_dask_local_cluster(tmp_path):
         res = Runner(tmp_path / "c", scheduler=client, progress=False).run(specs)
     ref = run_case("case1", "native", specs[1].params, keep_series=False).summary
     assert res[1].summary["rms_acc_z_m_s2"] == ref["rms_acc_z_m_s2"]
+
+
+@pytest.mark.slow
+def test_map_keeps_the_order_and_retries_a_dead_worker_once(tmp_path):
+    """``Runner.map`` (the quarter cars' path): results in the items' order from two
+    workers; an item whose worker is killed (SIGKILL) runs again in a fresh pool and
+    gives its result; an item that kills its worker every time is RunFailed, one line."""
+    import math
+    from helpers import die_always, die_once
+    from ngt_fullcar.errors import RunFailed
+    r = Runner(jobs=2, progress=False)
+    assert r.map(math.sqrt, [1.0, 4.0, 9.0, 16.0, 25.0]) == [1.0, 2.0, 3.0, 4.0, 5.0]
+    assert r.map(die_once, [str(tmp_path / "m2"), str(tmp_path / "m2b")]) == [42, 42]
+    assert (tmp_path / "m2").read_text() == "died"
+    with pytest.raises(RunFailed, match="failed twice"):
+        r.map(die_always, [0, 1])
+    assert Runner(jobs=1, progress=False).map(math.sqrt, [4.0]) == [2.0]

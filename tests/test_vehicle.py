@@ -210,3 +210,76 @@ def test_the_3d_car_has_a_rigid_car_body():
     from ngt_fullcar.vehicle.ngt import describe_3d
     with pytest.raises(ValueError, match="the car in 3-D has a rigid car body"):
         describe_3d(p.replace(carbody=CarbodyParams(model="flexible")))
+
+
+def test_a_car_on_tabulated_contact_carries_each_wheelsets_contact():
+    """The NGT car with Polach's creep on the cone's tables (wheelrail.creep = polach):
+    each wheelset's ProfileContact has the topology of the conical car's WheelsetContact
+    (names, track unit, rail inputs, lateral input, in the same order), the wheel radius
+    and contact semi-width of the vehicle, the contact's stiffness and damping, the static
+    wheel load, the friction, G = E / (2 (1 + nu)), the creep law and spin flag, the cone
+    as its equivalent conicity, and Kalker's coefficients of ``wheelrail.creep_coefficients``
+    at the static load (within 1e-9)."""
+    from ngt_fullcar.vehicle.elements.profile_contact import ProfileContact
+    from ngt_fullcar.vehicle.elements.wheelset_contact import WheelsetContact
+    from ngt_fullcar.wheelrail import creep_coefficients
+    base = {"lateral": {"model": "3d"}, "contact": {"c_contact": 1.5e5},
+            "wheelrail": {"spin": True, "friction": 0.35, "conicity": 0.17}}
+    cone = ModelParams.from_dict(base)
+    tab = ModelParams.from_dict({**base, "wheelrail": {**base["wheelrail"], "creep": "polach"}})
+    lin = [e for e in describe(cone).elements if isinstance(e, WheelsetContact)]
+    pcs = [e for e in describe(tab).elements if isinstance(e, ProfileContact)]
+    assert len(lin) == len(pcs) == 4
+    v, wr, ct = tab.vehicle, tab.wheelrail, tab.contact
+    ref = creep_coefficients(lin[0].load, v.wheel_radius, wr.rail_crown_radius, wr.E, wr.nu)
+    for a, b in zip(lin, pcs):
+        assert (b.name, b.wheelset, b.track, b.inputs, b.lateral) == \
+            (a.name, a.wheelset, a.track, a.inputs, a.lateral)
+        assert (b.r0, b.b0, b.k, b.c, b.load) == \
+            (v.wheel_radius, v.contact_semi_width, ct.k_contact, 1.5e5, a.load)
+        assert (b.mu, b.nu, b.creep, b.spin, b.lam_e) == (0.35, wr.nu, "polach", True, 0.17)
+        assert_allclose(b.G, wr.E / (2 * (1 + wr.nu)), rtol=1e-15)
+        assert_allclose([b.f11, b.f22, b.f23, b.f33], [ref.f11, ref.f22, ref.f23, ref.f33],
+                        rtol=1e-9)
+        assert b.tables is pcs[0].tables and b.tables.n > 100
+    # the static wheel load: the car's weight over eight wheels (a symmetric car), 0.1 %
+    assert_allclose(lin[0].load, v.total_mass * G_ACC / 8, rtol=1e-3)
+
+
+def test_yaw_couplings_are_the_horizontal_springs_at_their_semi_widths():
+    """With semi-widths other than the NGT car's 1 m (primary 0.9 m, secondary 1.1 m), the
+    linear model's yaw coupling of a wheelset to its bogie is the primary longitudinal
+    springs' -2 k_px b_p^2, and of a bogie to the car body the secondary's -2 k_sx b_s^2
+    (the only elements that join those yaws: the lateral springs act at the bodies' own
+    x), to round-off."""
+    p = ModelParams.from_dict({"lateral": {"model": "3d"},
+                               "vehicle": {"primary_semi_width": 0.9, "secondary_semi_width": 1.1}})
+    s = L.assemble(describe(p), speed=50.0)
+    n, lt = s.dof_names, p.lateral
+    for w, b in (("ws1", "bogie1"), ("ws2", "bogie1"), ("ws3", "bogie2"), ("ws4", "bogie2")):
+        assert_allclose(s.K[n.index(f"{w}_yaw"), n.index(f"{b}_yaw")], -2 * lt.k_px * 0.9 ** 2,
+                        rtol=1e-12)
+    for b in ("bogie1", "bogie2"):
+        assert_allclose(s.K[n.index("carbody_yaw"), n.index(f"{b}_yaw")], -2 * lt.k_sx * 1.1 ** 2,
+                        rtol=1e-12)
+
+
+@pytest.mark.parametrize("model", ["vertical", "3d"])
+def test_each_fda_is_named_after_the_corner_it_sits_at(model):
+    """The four secondary FDAs of case 5: the tag of each (FL, FR, RL, RR) is the corner of
+    its car-body point, front for x > 0 and left for y > 0 (the car's axes), and each
+    corner has one FDA."""
+    from ngt_fullcar.fda import preset
+    p = ModelParams.from_dict({"lateral": {"model": model}}).replace(fda=preset("case5"))
+    veh = describe(p)
+    fdas = [e for e in veh.elements if isinstance(e, FdaElement)]
+    seen = []
+    for e in fdas:
+        x, y, _ = veh.global_point(e.car)
+        assert abs(x) > 5.0 and (model == "vertical" or abs(y) > 0.5), (e.name, x, y)
+        corner = ("F" if x > 0 else "R") + ("L" if y > 0 else "R")
+        if model == "vertical":      # the vertical car has its points on the centre line
+            corner = corner[0]
+        assert e.tag.startswith(corner), (e.name, e.tag, x, y)
+        seen.append(e.tag)
+    assert sorted(seen) == ["FL", "FR", "RL", "RR"]

@@ -13,7 +13,7 @@ from ..io import atomic_write_json, check_output_file
 from ..model.quarter_car import CARS, resolve_fda
 from ..paramtools import check_choice
 from ..render import quarter_car as render
-from ..runner import check_writable
+from ..runner import Runner, check_writable
 from ..studies import quarter_car as study
 from .common import command_line
 
@@ -101,7 +101,7 @@ def main(args) -> int:
         out_dir = args.out or "results"
         out = check_writable(out_dir, "--out")
         result = study.compute(seeds=tuple(range(1, args.seeds + 1)), duration=args.duration_s,
-                               step=args.step_s, contact=args.contact, workers=args.jobs,
+                               step=args.step_s, contact=args.contact, runner=Runner(jobs=args.jobs),
                                command=command_line())
         render.write(result, out)
         doc = result.to_dict()

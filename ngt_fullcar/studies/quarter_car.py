@@ -56,10 +56,6 @@ import time
 from dataclasses import asdict, dataclass, replace
 
 import numpy as np
-
-import multiprocessing as mp
-from concurrent.futures import ProcessPoolExecutor
-
 import scipy.optimize
 
 from .. import design, linear, reference
@@ -68,6 +64,7 @@ from ..errors import ParameterError, SimulationError
 from ..fda import FDAParams, preset
 from ..model import quarter_car as qc
 from ..paramtools import check_choice, check_positive
+from ..runner import Runner
 from ..simulate import software_versions
 from ..stats import mean_ci95
 from ..track.excitation import raised_cosine
@@ -322,14 +319,6 @@ def _run_task(task: QuarterRun) -> dict:
     return run_quarter(task)
 
 
-def run_all(tasks, workers: int = 2) -> list[dict]:
-    """Run the tasks (processes when workers > 1), results in task order."""
-    if workers <= 1 or len(tasks) <= 1:
-        return [_run_task(t) for t in tasks]
-    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as ex:
-        return list(ex.map(_run_task, tasks, chunksize=1))
-
-
 def _ci95(x) -> tuple[float, float, float]:
     """Mean and the bounds of the 95 % Student-t confidence interval of the mean."""
     m, h, _ = mean_ci95(x)
@@ -341,9 +330,9 @@ def _change(runs, base, seeds, key):
 
 
 def compute(seeds=tuple(range(1, 11)), k_pi_factors=(0.5, 1.0, 2.0), duration: float = 50.0,
-                   step: float = 1e-3, contact: str = "rigid", workers: int = 2,
-                   table_seed: int | None = None, configs=EXCITATION_CONFIGS,
-                   command: str = "ngt-fullcar quarter tables") -> Result:
+            step: float = 1e-3, contact: str = "rigid", runner: Runner | None = None,
+            table_seed: int | None = None, configs=EXCITATION_CONFIGS,
+            command: str = "ngt-fullcar quarter tables") -> Result:
     """Run the scenario; the result holds the tables (no files are written).
 
     Parameters
@@ -359,8 +348,9 @@ def compute(seeds=tuple(range(1, 11)), k_pi_factors=(0.5, 1.0, 2.0), duration: f
         Time step [s].
     contact : {"rigid", "spring"}
         How the irregularity enters between wheel and rail (rail cars).
-    workers : int
-        Processes running the simulations (1: in this process).
+    runner : Runner, optional
+        Runs the simulations (``Runner.map``: its processes or Dask cluster, its progress
+        bar; quarter runs are not cached); None: one process, no progress bar.
     table_seed : int or None
         The seed that gives the table row (one of ``seeds``); None: the first.
     configs : sequence of str
@@ -401,7 +391,8 @@ def compute(seeds=tuple(range(1, 11)), k_pi_factors=(0.5, 1.0, 2.0), duration: f
         if f != 1.0:
             for seed in seeds:
                 add(configs[0], "ngt", "ngt-quarter", seed, f)
-    results = run_all(tasks, workers)
+    runner = runner if runner is not None else Runner(jobs=1, progress=False)
+    results = runner.map(_run_task, tasks, desc="quarter-car runs")
     by = dict(zip(keys, results))
 
     main = configs[0]
