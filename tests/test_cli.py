@@ -173,7 +173,13 @@ def test_run_cli_writes_outputs(tmp_path, capsys):
         assert (out / f).stat().st_size > 1000, f
     with np.load(out / "timeseries.npz") as z:
         assert z["acc_z_centre"].shape == z["t"].shape
-    assert "Wz" in capsys.readouterr().out
+        # the sensors' real rate: 500 Hz asked, 1.25 ms steps: every 2 steps, 400 Hz
+        assert_allclose(1 / np.median(np.diff(z["t"])), 400.0, rtol=1e-9)
+    printed = capsys.readouterr().out
+    assert "Wz" in printed
+    assert s["output_rate_hz"] == 400.0
+    assert ("note: the sensors write at 400 Hz, every 2 steps of 1.25 ms "
+            "(run.output_rate = 500 Hz is not a whole number of steps)") in printed
 
 
 @pytest.mark.parametrize("argv, needle", [

@@ -902,3 +902,52 @@ def test_max_real_part_is_exudyns_least_damped_eigenvalue(speed_kmh, c_yd):
     got = max_real_part(describe(p), v)
     assert_allclose(got, ex[0].real, atol=1e-4 * np.abs(ex).max())
     assert (got > 0) == (c_yd == 0.0), got
+
+
+def test_hertz_circle_and_the_near_circle_closed_form():
+    """The circular contact (equal curvatures): Johnson's c = (3 N R / (4 E*))^(1/3) and
+    approach delta = c^2 / R (eq. 4.23), R = 1 / (A + B). Just below the circle (curvature
+    ratio 1 - 1e-8) the semi-axis ratio is the series b/a = (1 - m)^(-1/2) with
+    m = (1 - ratio) / (3/4) (the first term of the ratio's expansion in m), to 1e-12:
+    a root search would lose half the digits there. Valid inputs at the edges of the
+    checks (N = 0.5 N, E = 0.5 Pa, nu = 0) give the same laws."""
+    from ngt_fullcar.wheelrail import hertz_ellipse
+    A = 1.087
+    for N, E, nu in ((76.5e3, 2.1e11, 0.25), (0.5, 2.1e11, 0.25), (76.5e3, 0.5, 0.25),
+                     (76.5e3, 2.1e11, 0.0)):
+        e_star = E / (2 * (1 - nu ** 2))
+        R = 1 / (2 * A)
+        c = (3 * N * R / (4 * e_star)) ** (1 / 3)
+        h = hertz_ellipse(N, A, A, E, nu)
+        assert_allclose([h.a, h.b, h.approach, h.p0],
+                        [c, c, c ** 2 / R, 3 * N / (2 * math.pi * c ** 2)], rtol=1e-12)
+    q = 1 - 1e-8
+    h = hertz_ellipse(76.5e3, A, A * q, 2.1e11, 0.25)
+    m = (1 - q) / 0.75
+    assert_allclose(h.b / h.a, (1 - m) ** -0.5, rtol=1e-12)
+
+
+def test_kalker_coefficients_of_the_circle_and_the_checks_message():
+    """Kalker's table at a/b = 1, nu = 0.25: C11 4.12, C22 3.67, C23 1.47, C33 1.19 (Kalker
+    1990, Table E.3); both halves of the table (a <= b, a >= b) meet there; creep
+    coefficients of a circular contact are G c^2 C11, G c^2 C22, G c^3 C23, G c^4 C33
+    (Kalker's scaling with c = sqrt(a b)); a ratio outside the table is one line naming
+    it."""
+    from ngt_fullcar.errors import ParameterError
+    from ngt_fullcar.wheelrail import creep_coefficients, kalker_coefficients
+    ref = [4.12, 3.67, 1.47, 1.19]
+    for r in (1.0, 1 - 1e-12, 1 + 1e-12):
+        c = kalker_coefficients(r, 0.25)
+        assert_allclose([c["C11"], c["C22"], c["C23"], c["C33"]], ref, rtol=1e-9)
+    E, nu = 2.1e11, 0.25
+    G = E / (2 * (1 + nu))
+    # a circle: the wheel's rolling radius equals the rail's crown radius (0.3 m both)
+    cc = creep_coefficients(76.5e3, 0.3, 0.3, E, nu)
+    c2 = cc.contact.a * cc.contact.b
+    assert_allclose(cc.contact.a, cc.contact.b, rtol=1e-12)
+    assert_allclose([cc.f11, cc.f22, cc.f23, cc.f33],
+                    [G * c2 * 4.12, G * c2 * 3.67, G * c2 ** 1.5 * 1.47, G * c2 ** 2 * 1.19],
+                    rtol=1e-9)
+    with pytest.raises(ParameterError) as err:
+        kalker_coefficients(20.0, 0.25)
+    assert str(err.value).endswith("[0.1, 10] (Kalker's table)")

@@ -72,6 +72,11 @@ def main(args) -> int:
                 print(f"warning: {note}")
         for note in s.get("safety", {}).get("notes", []):
             print(f"safety (EN 14363): {note}")
+    asked = spec.params.run.output_rate
+    if abs(s["output_rate_hz"] - asked) > 1e-6 * asked:
+        print(f"note: the sensors write at {s['output_rate_hz']:g} Hz, every "
+              f"{round(1 / (s['output_rate_hz'] * s['step_s']))} steps of {s['step_s'] * 1e3:g} ms "
+              f"(run.output_rate = {asked:g} Hz is not a whole number of steps)")
     if s["contact_loss"]:
         print(f"warning: wheel-rail contact lost at t = {s['contact_loss_first_t_s']:.3f} s")
     return 0
