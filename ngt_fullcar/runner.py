@@ -561,12 +561,17 @@ class Runner:
 
     def _map_round(self, fn, items: list, out: dict, bar) -> list[int]:
         """One pool over the items not yet in ``out``; returns the items in flight when a
-        worker died (each is charged: a map item holds no lock that names its worker)."""
+        worker died (each is charged: a map item holds no lock that names its worker).
+        The pool is handled as in ``_pool_round``."""
         todo = [i for i in range(len(items)) if i not in out]
-        with self._pool(min(self.jobs, len(todo))) as (pool, state):
-            futs = state["futs"]
+        pool = ProcessPoolExecutor(max_workers=min(self.jobs, len(todo)),
+                                   mp_context=mp.get_context("spawn"),
+                                   initializer=_worker_init, initargs=(os.getpid(),))
+        futs, broken = {}, False
+        try:
             with _sigint_blocked():
-                futs.update({pool.submit(fn, items[i]): i for i in todo})
+                for i in todo:
+                    futs[pool.submit(fn, items[i])] = i
             while futs:
                 done, _ = wait(list(futs), return_when=FIRST_COMPLETED)
                 for fut in done:
@@ -574,11 +579,22 @@ class Runner:
                     try:
                         out[i] = fut.result()
                     except BrokenProcessPool:
-                        state["broken"] = True
+                        broken = True
                         return [i] + [j for f, j in futs.items() if f.running()]
                     if bar is not None:
                         bar.update()
             return []
+        except BaseException:
+            for f in futs:
+                f.cancel()
+            _terminate(pool)
+            raise
+        finally:
+            if broken:
+                _terminate(pool, join_s=POOL_JOIN_S)
+                pool.shutdown(wait=False, cancel_futures=True)
+            else:
+                pool.shutdown(wait=True, cancel_futures=True)
 
     # ------------------------------------------------------------------ pools
     def _run_pool(self, todo: dict, want: dict, results: dict, bar) -> None:
@@ -596,37 +612,16 @@ class Runner:
                                     "twice: its worker process died (killed or out of memory); "
                                     f"{len(results)} finished runs are kept in the cache")
 
-    @contextlib.contextmanager
-    def _pool(self, n: int):
-        """A pool of ``n`` spawned workers and its futures ``{future: item}``; stopped on
-        every way out. Set ``state["broken"]`` when a worker died: the pool is then torn
-        down, never waited on (its siblings may wait for ever on a lock the dead one held)."""
-        # spawn: a clean interpreter per worker (Exudyn's state is global)
-        pool = ProcessPoolExecutor(max_workers=n, mp_context=mp.get_context("spawn"),
-                                   initializer=_worker_init, initargs=(os.getpid(),))
-        state = {"futs": {}, "broken": False}
-        try:
-            yield pool, state
-        except BaseException:
-            # Ctrl-C, SIGTERM, an error here: stop the workers; shutdown(wait=True) below
-            # then joins the pool's own thread (waiting for the workers to die first makes
-            # Python 3.11's pool thread fail on the cancelled futures)
-            for f in state["futs"]:
-                f.cancel()
-            _terminate(pool)
-            raise
-        finally:
-            if state["broken"]:
-                _terminate(pool, join_s=POOL_JOIN_S)
-                pool.shutdown(wait=False, cancel_futures=True)
-            else:
-                pool.shutdown(wait=True, cancel_futures=True)
-
     def _pool_round(self, pending: dict, want: dict, results: dict, attempts: dict,
                     bar) -> list[str] | None:
         """Submit ``pending``; None when all finished, else the keys whose worker died."""
-        with self._pool(min(self.jobs, len(pending))) as (pool, state):
-            futs = state["futs"]
+        workers = min(self.jobs, len(pending))
+        # spawn: a clean interpreter per worker (Exudyn's state is global)
+        pool = ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                                   initializer=_worker_init, initargs=(os.getpid(),))
+        futs = {}
+        broken = False
+        try:
             with _sigint_blocked():  # submit() starts the worker processes
                 for k, s in pending.items():
                     futs[pool.submit(_worker_task, s.to_dict(), str(self.cache.root), want[k])] = k
@@ -637,8 +632,9 @@ class Runner:
                     try:
                         fut.result()
                     except BrokenProcessPool:
-                        # a worker died, busy or idle: the pool is torn down
-                        state["broken"] = True
+                        # a worker died, busy or idle: its siblings may wait forever on a
+                        # lock it held, so the pool is torn down, never waited on
+                        broken = True
                         futs[fut] = k
                         return self._culprits(futs, pending)
                     res = self.cache.load(k, want[k])
@@ -650,6 +646,20 @@ class Runner:
                     if bar is not None:
                         bar.update()
             return None
+        except BaseException:
+            # Ctrl-C, SIGTERM, an error here: stop the workers; shutdown(wait=True) below
+            # then joins the pool's own thread (waiting for the workers to die first makes
+            # Python 3.11's pool thread fail on the cancelled futures)
+            for f in futs:
+                f.cancel()
+            _terminate(pool)
+            raise
+        finally:
+            if broken:
+                _terminate(pool, join_s=POOL_JOIN_S)
+                pool.shutdown(wait=False, cancel_futures=True)
+            else:
+                pool.shutdown(wait=True, cancel_futures=True)
 
     def _culprits(self, futs: dict, pending: dict) -> list[str]:
         """Keys of the unfinished runs whose lock holder is dead (the killed worker's)."""

@@ -53,6 +53,7 @@ def test_map_keeps_the_order_and_retries_a_dead_worker_once(tmp_path):
     from ngt_fullcar.errors import RunFailed
     r = Runner(jobs=2, progress=False)
     assert r.map(math.sqrt, [1.0, 4.0, 9.0, 16.0, 25.0]) == [1.0, 2.0, 3.0, 4.0, 5.0]
+    (tmp_path / "m2b").write_text("")        # the second item does not die
     assert r.map(die_once, [str(tmp_path / "m2"), str(tmp_path / "m2b")]) == [42, 42]
     assert (tmp_path / "m2").read_text() == "died"
     with pytest.raises(RunFailed, match="failed twice"):
