@@ -57,3 +57,15 @@ def fmu_file():
     """Our FDA FMU, built once per session when stale."""
     from ngt_fullcar import fmu_build
     return fmu_build.fmu_path()
+
+
+@pytest.fixture(autouse=True)
+def _signals_are_left_as_found(request):
+    """A test must leave SIGINT's handler and this thread's signal mask as it found them:
+    a subprocess started later inherits an ignored or blocked SIGINT, and then no Ctrl-C
+    reaches it (a CI run lost one that way)."""
+    import signal as _signal
+    before = (_signal.getsignal(_signal.SIGINT), _signal.pthread_sigmask(_signal.SIG_BLOCK, []))
+    yield
+    after = (_signal.getsignal(_signal.SIGINT), _signal.pthread_sigmask(_signal.SIG_BLOCK, []))
+    assert after == before, f"{request.node.nodeid} changed SIGINT: {before} -> {after}"

@@ -334,6 +334,14 @@ def test_workers_die_with_their_parent(tmp_path):
     assert not any(_alive(p) for p in workers), "orphaned workers"
 
 
+def _as_from_a_shell():
+    """In the child before exec: SIGINT as a shell starts a command, with its default
+    action and not blocked, whatever the test process's own state is (the pytest-xdist
+    worker that starts it is not a shell)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+
+
 @pytest.mark.slow
 def test_ctrl_c_while_the_workers_start_is_one_line(tmp_path):
     # Ctrl-C as soon as the progress bar shows, i.e. while the spawned workers are still
@@ -341,7 +349,7 @@ def test_ctrl_c_while_the_workers_start_is_one_line(tmp_path):
     # (found when CI ran under load). Workers now start with SIGINT blocked.
     proc = subprocess.Popen(CLI + _sweep_args(tmp_path, tmp_path / "cache", seconds=30),
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=_as_from_a_shell)
     seen = b""
     while b"runs:" not in seen:
         chunk = proc.stderr.read1(256)
