@@ -44,6 +44,7 @@ nav:
       - The flexible car body: model/carbody.md
       - The FDA: model/fda.md
       - FDA variants: model/fda_variants.md
+      - The scheduled FDA: model/scheduled_fda.md
       - The FDA as a yaw damper: model/yaw_fda.md
       - Track excitation and comfort: model/track_comfort.md
       - Linear analysis and design: model/linear.md
@@ -54,6 +55,7 @@ nav:
       - Design method and sensitivity: studies/design_sensitivity.md
       - FDA variants and the flexible car body: studies/variants_flexible.md
       - Robust optimization: studies/optimization.md
+      - The active FDA, searched in the time domain: studies/active_robust.md
       - Hunting stability: studies/stability.md
       - The yaw FDA study: studies/yaw_fda.md
   - Performance: performance.md

@@ -28,6 +28,7 @@ COMMANDS = (
     ("yaw-optimize", "yaw_optimize_cmd", "robust design of the yaw FDA (NSGA-II)"),
     ("contact", "contact_cmd", "contact geometry and equivalent conicity of a wheel-rail pair"),
     ("optimize", "optimize_cmd", "robust multi-objective FDA design (NSGA-II)"),
+    ("active-robust", "active_cmd", "the scheduled active FDA, searched in the time domain"),
     ("report", "report_cmd", "rebuild a study's markdown, plots and HTML from its result"),
     ("results", "results_cmd", "regenerate everything under results/ (or --quick)"),
     ("track", "track_cmd", "synthesize track irregularities (ERRI B176) and show the Test "

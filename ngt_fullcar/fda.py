@@ -49,8 +49,20 @@ VARIANTS = ("passive", "orifice", "active")
 ALPHA_MAX = 1e5
 
 #: controllers of the active variant (docs/model/fda_variants.md): alpha fixed, on-off
-#: skyhook, stroke-adaptive, or alpha commanded from outside (the FMU's alpha_cmd_in)
-CONTROLLERS = ("passive", "skyhook", "adaptive", "external")
+#: skyhook, stroke-adaptive, alpha commanded from outside (the FMU's alpha_cmd_in), or
+#: scheduled on the excitation's wavelength content (docs/model/scheduled_fda.md)
+CONTROLLERS = ("passive", "skyhook", "adaptive", "external", "scheduled")
+#: bounds of the scheduled controller's parameters: (low, high, what the bound is)
+SCHEDULE_BOUNDS = {
+    # [A] 0.2 s is a few periods of the slowest short-wave content (5 Hz); 60 s is a
+    # whole scenario: the estimate would then no longer follow the track
+    "sched_window": (0.2, 60.0, "s"),
+    # [A] the split between car-body (0.7-2 Hz) and bogie/short-wave content lies in
+    # 0.3-10 Hz for every band and speed of the study
+    "sched_split_hz": (0.3, 10.0, "Hz"),
+    "sched_threshold": (0.0, 1.0, "(a share of the stroke-rate energy)"),
+    "sched_hysteresis": (0.0, 0.5, "(a share of the stroke-rate energy)"),
+}
 
 
 @dataclass(frozen=True)
@@ -105,6 +117,21 @@ class FDAParams(Params):
     #: gain g of the adaptive law alpha_cmd = alpha (1 + g (X / x0 - 1)) [-]; [A] 1:
     #: alpha in proportion to the stroke amplitude
     adaptive_gain: float = 1.0
+    #: scheduled controller (docs/model/scheduled_fda.md): the running window of its
+    #: energy estimate [s]; [A] 3 s, a few periods of the car-body modes (0.7-2 Hz)
+    sched_window: float = 3.0
+    #: where the estimate splits low (car-body) from high (short-wave) content [Hz];
+    #: [A] 2 Hz, the issue's "below about 2 Hz" (car-body bounce and pitch)
+    sched_split_hz: float = 2.0
+    #: low-frequency share of the stroke-rate energy above which alpha goes high [-]; [A] 0.5
+    sched_threshold: float = 0.5
+    #: width of the switching band around the threshold [-]; [A] 0.1: the share must
+    #: cross threshold +- 0.05 to switch
+    sched_hysteresis: float = 0.1
+    #: alpha of the short-wave regime and of the long-wave regime [-]; [A] the robust
+    #: optimization's two ends at one geometry: pareto1 (11.8) and pareto0 (199)
+    alpha_low: float = 11.8
+    alpha_high: float = 199.0
 
     def validate(self) -> None:
         a = self.alpha
@@ -135,6 +162,8 @@ class FDAParams(Params):
         if not (math.isfinite(self.c_d) and 0 < self.c_d <= 1):
             raise ParameterError(f"c_d = {self.c_d!r} is not allowed: must be in (0, 1]")
         check_nonnegative("orifice_t", self.orifice_t)
+        if self.controller == "scheduled":
+            self._validate_schedule()
         if self.variant == "orifice":
             d = self.channel_diameter
             if not (math.isfinite(self.orifice_d) and 0 < self.orifice_d <= d * (1 + 1e-12)):
@@ -143,6 +172,24 @@ class FDAParams(Params):
             if self.orifice_t >= self.l:
                 raise ParameterError(f"orifice_t = {self.orifice_t!r} is not allowed: must be < "
                                      f"the channel length l = {self.l:.6g} m")
+
+    def _validate_schedule(self) -> None:
+        for name, (lo, hi, unit) in SCHEDULE_BOUNDS.items():
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and lo <= v <= hi):
+                raise ParameterError(f"{name} = {v!r} is not allowed: must be in [{lo:g}, {hi:g}] "
+                                     f"{unit}")
+        lo, hi = (self.sched_threshold - self.sched_hysteresis / 2,
+                  self.sched_threshold + self.sched_hysteresis / 2)
+        if not (0.0 < lo and hi < 1.0):
+            raise ParameterError(f"sched_threshold = {self.sched_threshold!r} with sched_hysteresis "
+                                 f"= {self.sched_hysteresis!r} is not allowed: threshold -+ "
+                                 "hysteresis/2 must lie inside (0, 1), or alpha never switches")
+        if not (math.isfinite(self.alpha_low) and math.isfinite(self.alpha_high)
+                and self.alpha_min <= self.alpha_low <= self.alpha_high <= self.alpha_max):
+            raise ParameterError(f"alpha_low = {self.alpha_low!r}, alpha_high = {self.alpha_high!r} "
+                                 "are not allowed: must be alpha_min <= alpha_low <= alpha_high <= "
+                                 f"alpha_max = [{self.alpha_min:g}, {self.alpha_max:g}]")
 
     # geometry --------------------------------------------------------------
     @property
@@ -523,15 +570,66 @@ def actuator_power(fda: FDAParams, alpha, alpha_dot, v_c, v_pi):
 
 @dataclass
 class ControllerState:
-    """State of the controllers of ``n`` active FDAs: alpha and the stroke's running mean square."""
+    """State of the controllers of ``n`` active FDAs.
+
+    ``alpha`` the area ratio now; ``mean_square`` the adaptive law's running mean square
+    of the stroke; the scheduled law's estimator: ``low`` the low-passed stroke rate,
+    ``e_low`` and ``e_high`` the running mean squares of its low- and high-frequency
+    parts, ``high`` 1 in the long-wave regime (alpha_high), 0 in the short-wave one.
+    """
 
     alpha: np.ndarray
     mean_square: np.ndarray
+    low: np.ndarray | None = None
+    e_low: np.ndarray | None = None
+    e_high: np.ndarray | None = None
+    high: np.ndarray | None = None
 
     @classmethod
     def start(cls, fda: FDAParams, n: int = 1) -> "ControllerState":
-        """alpha at the design value; the mean square at (x0^2 / 2), the adaptive law's rest."""
-        return cls(np.full(n, float(fda.alpha)), np.full(n, 0.5 * fda.adaptive_x0 ** 2))
+        """alpha at the design value; the mean square at (x0^2 / 2), the adaptive law's rest;
+        the scheduled estimator empty, in the short-wave regime."""
+        z = np.zeros(n)
+        return cls(np.full(n, float(fda.alpha)), np.full(n, 0.5 * fda.adaptive_x0 ** 2),
+                   z.copy(), z.copy(), z.copy(), z.copy())
+
+    def low_share(self) -> np.ndarray:
+        """e_low / (e_low + e_high) [-], the low-frequency share of the stroke-rate energy
+        (0 before any energy is seen)."""
+        tot = self.e_low + self.e_high
+        return np.where(tot > 0, self.e_low / np.where(tot > 0, tot, 1.0), 0.0)
+
+
+def schedule_update(fda: FDAParams, state: ControllerState, v_rel, h: float) -> None:
+    """Advance the scheduled law's estimator and regime over one period h (in place).
+
+    low += c (u - low), c = 1 - exp(-2 pi f_s h) (a first-order low-pass at
+    ``sched_split_hz``, exact for a held input), high part u - low; e_low and e_high
+    += (h / window) (part^2 - e); then the regime: high above threshold + hysteresis/2,
+    low below threshold - hysteresis/2, else kept.
+
+    Parameters
+    ----------
+    fda : FDAParams
+        The FDA (its ``sched_*`` parameters).
+    state : ControllerState
+        The controllers' state, advanced in place.
+    v_rel : float or array
+        The stroke rate z_pi' - z_c' [m/s], the estimator's input.
+    h : float
+        The control period [s].
+    """
+    u = np.asarray(v_rel, dtype=float)
+    c = -math.expm1(-2.0 * math.pi * fda.sched_split_hz * h)
+    state.low += c * (u - state.low)
+    hp = u - state.low
+    g = h / fda.sched_window
+    state.e_low += g * (state.low ** 2 - state.e_low)
+    state.e_high += g * (hp ** 2 - state.e_high)
+    share = state.low_share()
+    half = 0.5 * fda.sched_hysteresis
+    state.high[:] = np.where(share > fda.sched_threshold + half, 1.0,
+                             np.where(share < fda.sched_threshold - half, 0.0, state.high))
 
 
 def alpha_command(fda: FDAParams, state: ControllerState, v_c, v_rel, alpha_ext=None):
@@ -544,7 +642,9 @@ def alpha_command(fda: FDAParams, state: ControllerState, v_c, v_rel, alpha_ext=
     * adaptive: alpha (1 + g (X / x0 - 1)) with X = sqrt(2 mean square) the running
       stroke amplitude: with g > 0 the device works harder in the long-wave excitation
       (large strokes) where it helps, and backs off in the short-wave one;
-    * external: ``alpha_ext`` (the FMU's alpha_cmd_in).
+    * external: ``alpha_ext`` (the FMU's alpha_cmd_in);
+    * scheduled: alpha_high in the long-wave regime, alpha_low in the short-wave one
+      (the regime of ``schedule_update``).
 
     Parameters
     ----------
@@ -568,6 +668,8 @@ def alpha_command(fda: FDAParams, state: ControllerState, v_c, v_rel, alpha_ext=
     elif c == "adaptive":
         x = np.sqrt(2.0 * np.maximum(state.mean_square, 0.0))
         cmd = fda.alpha * (1.0 + fda.adaptive_gain * (np.maximum(x, 1e-12) / fda.adaptive_x0 - 1.0))
+    elif c == "scheduled":
+        cmd = np.where(state.high > 0.5, fda.alpha_high, fda.alpha_low)
     else:
         if alpha_ext is None:
             raise ParameterError("controller = 'external' needs alpha_cmd (the FMU input alpha_cmd_in)")
@@ -581,8 +683,9 @@ def controller_step(fda: FDAParams, state: ControllerState, v_c, v_rel, s_rel, h
 
     Actuator: alpha' = clip(2 pi f_a (alpha_cmd - alpha), +-rate), alpha(t + h) =
     clip(alpha + h alpha', alpha_min, alpha_max) (alpha' recomputed from the clipped
-    end value, so alpha is exactly linear over the step). Estimator: mean square +=
-    (h / tau) (s_rel^2 - mean square). Returns (alpha at t, alpha', alpha_cmd).
+    end value, so alpha is exactly linear over the step). Estimators: mean square +=
+    (h / tau) (s_rel^2 - mean square); the scheduled law's ``schedule_update`` on
+    v_rel. Returns (alpha at t, alpha', alpha_cmd).
 
     Parameters
     ----------
@@ -607,6 +710,8 @@ def controller_step(fda: FDAParams, state: ControllerState, v_c, v_rel, s_rel, h
     a1 = np.clip(a0 + h * rate, fda.alpha_min, fda.alpha_max)
     state.alpha[:] = a1
     state.mean_square += (h / fda.adaptive_tau) * (np.asarray(s_rel) ** 2 - state.mean_square)
+    if fda.controller == "scheduled":
+        schedule_update(fda, state, v_rel, h)
     return a0, (a1 - a0) / h, cmd
 
 

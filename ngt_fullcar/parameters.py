@@ -611,6 +611,12 @@ class TrackParams(Params):
     #: where along the layout the car's centre starts [m]; [A] 100 m lead-in,
     #: so the trailing wheels start on track that exists
     start_x: float = 100.0
+    #: a mixed track (docs/model/scheduled_fda.md): the wavelengths above ``mixed_split``
+    #: fade in from this track position [m] over one lambda_max (raised cosine), those
+    #: below it run everywhere; 0: off, the whole band everywhere
+    long_waves_from: float = 0.0
+    #: the mixed track's split wavelength [m]; [A] 25 m, the short band of the robust set
+    mixed_split: float = 25.0
 
     def validate(self) -> None:
         check_choice("psd_vertical", self.psd_vertical, PSD_NAMES)
@@ -629,6 +635,13 @@ class TrackParams(Params):
         check_nonnegative("start_x", self.start_x)
         check(self.start_x <= 1e5, "start_x", self.start_x,
               "<= 1e5 m ([A] 100 km: beyond every layout, Test Track 3 is shorter)")
+        check_nonnegative("long_waves_from", self.long_waves_from)
+        check(self.long_waves_from <= 1e5, "long_waves_from", self.long_waves_from,
+              "<= 1e5 m (as start_x)")
+        if self.long_waves_from > 0:
+            check(self.lambda_min < self.mixed_split < self.lambda_max, "mixed_split",
+                  self.mixed_split, f"in (lambda_min, lambda_max) = ({self.lambda_min:g}, "
+                  f"{self.lambda_max:g}) m")
 
 
 # --------------------------------------------------------------------------

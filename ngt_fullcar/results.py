@@ -24,6 +24,7 @@ from .render import band_sensitivity as r_band
 from .render import design_method as r_design
 from .render import fda_variants as r_var
 from .render import flexible_sensitivity as r_flex
+from .render import active_robust as r_active
 from .render import optimization as r_opt
 from .render import fmu_vs_native as r_fmu
 from .render import markdown as md_
@@ -35,7 +36,7 @@ from .render import lateral as r_lat
 from .render import table52 as r_t52
 from .render import yaw_fda as r_yaw
 from .runner import Cache, Runner, check_key, check_writable
-from .studies import (band_sensitivity, combined_3d, contact_geometry, design_method, fda_variants,
+from .studies import (active_robust, band_sensitivity, combined_3d, contact_geometry, design_method, fda_variants,
                       flexible_sensitivity, fmu_vs_native, lateral_ride, nonlinear_stability,
                       optimization, quarter_car, running_safety, sensitivity, stability, table52,
                       yaw_fda, yaw_optimization)
@@ -150,6 +151,20 @@ def step_optimize(ctx: Context) -> list[Path]:
     return r_opt.write(res, ctx.out)
 
 
+def step_active(ctx: Context) -> list[Path]:
+    # the references are the passive optimization's, as this run wrote them (or the
+    # committed ones when that step was not run)
+    ref, high = active_robust.references(ctx.out / "optimization" / "verified.json"
+                                         if (ctx.out / "optimization" / "verified.json").exists()
+                                         else active_robust.PASSIVE_RESULT)
+    cfg = (active_robust.quick_config(ref, high, command=ctx.command) if ctx.quick
+           else active_robust.ActiveRobustConfig(reference=ref, high_alpha=high,
+                                                 command=ctx.command))
+    res = active_robust.compute(cfg, ctx.runner,
+                                checkpoint=active_robust.checkpoint_path(ctx.runner))
+    return r_active.write(res, ctx.out)
+
+
 def step_bench(ctx: Context) -> list[Path]:
     # three runs per setup, the median: a single run takes whatever else the machine is
     # doing into its ratio (the last single-run record had a load average of 1.4-2.0)
@@ -256,6 +271,7 @@ STEPS: list[tuple[str, str, Callable]] = [
     ("band", "band_sensitivity.md/.json, band_sensitivity/", step_band),
     ("variants", "fda_variants.md/.json, fda_variants/", step_variants),
     ("optimize", "optimization/ (optimization.md, pareto.csv/png, verified.json)", step_optimize),
+    ("active", "active_robust/ (active_robust.md/.json, verified.json, *.png)", step_active),
     ("lateral_stability", "lateral/stability.md/.json, lateral/stability_*", step_lateral_stability),
     ("lateral_ride", "lateral/ride.md/.json", step_lateral_ride),
     ("contact", "lateral/contact_s1002_60e1/ (contact.md/.json, contact_functions.csv)",
@@ -277,6 +293,7 @@ STEP_JSON = {"quarter": "quarter_car_tables.json", "design": "design_method.json
              "flexible": "flexible_sensitivity.json", "sensitivity": "sensitivity_linear.json",
              "fmu_vs_native": "fmu_vs_native.json", "band": "band_sensitivity.json",
              "variants": "fda_variants.json", "optimize": "optimization/verified.json",
+             "active": "active_robust/verified.json",
              "lateral_stability": "lateral/stability.json", "lateral_ride": "lateral/ride.json",
              "contact": "lateral/contact_s1002_60e1/contact.json",
              "lateral_nonlinear": "lateral/nonlinear_stability.json",
@@ -389,7 +406,7 @@ def regenerate(out: str | Path, runner: Runner, quick: bool = False, only=None,
 
 
 #: the studies whose files ``rebuild`` re-renders from a stored result
-REBUILD_KINDS = ("table52", "fda_variants", "optimization")
+REBUILD_KINDS = ("table52", "fda_variants", "optimization", "active_robust")
 
 
 def rebuild(result_path: str | Path, out: str | Path | None = None,
@@ -419,7 +436,7 @@ def rebuild(result_path: str | Path, out: str | Path | None = None,
                       f"RESULT {result_path}: report_runs[{i}].key")
     check_layout(result, result_path)
     here = Path(result_path).parent
-    default = here.parent if result.kind == "optimization" else here
+    default = here.parent if result.kind in ("optimization", "active_robust") else here
     out = check_writable(out or default, "--out")
     store, missing = Cache(cache, on_corrupt="left out of the report"), []
 
@@ -431,6 +448,7 @@ def rebuild(result_path: str | Path, out: str | Path | None = None,
 
     write = {"fda_variants": lambda o: r_var.write(result, o),
              "optimization": lambda o: r_opt.write(result, o),
+             "active_robust": lambda o: r_active.write(result, o),
              "table52": lambda o: r_t52.write(result, o, load)}[result.kind]
     return _staged(write, out, result_path, result.kind), missing
 
@@ -440,7 +458,10 @@ LAYOUTS = {"table52": {"rows": list, "stats": dict, "seeds": list, "ranking": di
                        "report_runs": list},
            "fda_variants": {"variants": dict},
            "optimization": {"variables": list, "objectives": list, "scenarios": list,
-                            "pareto": list, "designs": list, "table51": list, "search": dict}}
+                            "pareto": list, "designs": list, "table51": list, "search": dict},
+           "active_robust": {"variables": list, "objectives": list, "scenarios": list,
+                             "designs": list, "front": list, "search": dict, "cost": dict,
+                             "search_reference": dict}}
 
 
 def check_layout(result: Result, where) -> None:

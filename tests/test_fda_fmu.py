@@ -146,7 +146,7 @@ def test_value_references_match_config_h(md):
 def test_every_real_variable_has_a_defined_unit(md):
     units = {u.name for u in md.unitDefinitions}
     reals = [v for v in md.modelVariables if v.type == "Real"]
-    assert len(reals) == 39  # all but the Integers sign_mode and controller (no units in FMI 2)
+    assert len(reals) == 46  # all but the Integers sign_mode and controller (no units in FMI 2)
     assert [v.name for v in reals if v.unit not in units] == []
     assert all(u.baseUnit is not None for u in md.unitDefinitions)
 

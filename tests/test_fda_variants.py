@@ -318,7 +318,8 @@ VALIDATE_MESSAGES = [
     (dict(variant="hydraulic"),
      "variant = 'hydraulic' is not allowed: must be one of passive, orifice, active"),
     (dict(variant="active", controller="pid"),
-     "controller = 'pid' is not allowed: must be one of passive, skyhook, adaptive, external"),
+     "controller = 'pid' is not allowed: must be one of passive, skyhook, adaptive, external, "
+     "scheduled"),
     (dict(adaptive_gain=5.0), "adaptive_gain = 5.0 is not allowed: must be in [-4, 4]"),
     (dict(adaptive_gain=-4.5), "adaptive_gain = -4.5 is not allowed: must be in [-4, 4]"),
     (dict(alpha_min=200.0, alpha_max=150.0),
@@ -435,6 +436,9 @@ VARIANT_CONFIGS = {
     "orifice": orifice(0.5),
     "adaptive": active("adaptive", adaptive_x0=0.001),
     "skyhook": active("skyhook"),
+    # a 0.5 s window and threshold 0.3: the share of the 1.7 Hz stroke rate crosses 0.35
+    # after about 1.9 s, so alpha goes 100 -> alpha_low -> alpha_high within the 2 s
+    "scheduled": active("scheduled", sched_window=0.5, sched_threshold=0.3),
 }
 
 
@@ -626,18 +630,23 @@ def test_existing_variable_names_stay_valid():
 # --------------------------------------------------------------------------
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name, tol", [("orifice", 5e-3), ("adaptive", 5e-3), ("skyhook", 5e-3)])
+@pytest.mark.parametrize("name, tol", [("orifice", 5e-3), ("adaptive", 5e-3), ("skyhook", 5e-3),
+                                       ("scheduled", 5e-3)])
 def test_full_car_fmu_matches_native(name, tol):
     from ngt_fullcar.parameters import ModelParams
     from ngt_fullcar.simulate import run
     from ngt_fullcar.spec import RunSpec
     # on the full car the strokes are ~10 mm: x0 = 8 mm keeps the adaptive alpha moving
     f = VARIANT_CONFIGS[name] if name != "adaptive" else active("adaptive", adaptive_x0=0.008)
+    if name == "scheduled":
+        # threshold 0.15, 2 s window: on Test Track 3 at 440 km/h (3-150 m) alpha switches
+        # between 11.8 and 199 (measured mean 113); native and FMU 0.02 % apart
+        f = active("scheduled", alpha=11.8, sched_threshold=0.15, sched_window=2.0)
     p = ModelParams.from_dict({"run": {"duration": 20.0}}).replace(fda=f)
     res = {m: run(RunSpec(p, "case5", m, None)) for m in ("native", "fmu")}
     a, b = res["native"].summary, res["fmu"].summary
     # the bound is 0.5 % on the rms (measured, 20 s: orifice 0.1 %, adaptive
-    # 0.3 %, skyhook 0.1 %). The skyhook was 1.1 % apart until native refreshed its
+    # 0.3 %, skyhook 0.1 %, scheduled 0.02 %). The skyhook was 1.1 % apart until native refreshed its
     # Jacobian when alpha, and with it M_f, moved (fda_native.JACOBIAN_ALPHA_CHANGE)
     for key in ("rms_acc_z_m_s2", "rms_acc_z_dyn_m_s2", "a_w_rms_m_s2"):
         for pos in ("front", "centre", "rear"):

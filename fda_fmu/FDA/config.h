@@ -11,7 +11,7 @@
 #define MODEL_GUID "{bb5143f2-8881-4aaf-aa88-ff4f068c1844}"
 
 /* version of the FMU-state serialization layout (bump when ModelData changes) */
-#define FDA_STATE_VERSION 2u
+#define FDA_STATE_VERSION 3u
 
 #define N_STATES 2
 
@@ -63,7 +63,16 @@ typedef enum {
     vr_adaptive_tau = 57,
     vr_adaptive_x0 = 58,
     vr_adaptive_gain = 59,
-    vr_controller = 60 /* Integer: 0 passive (alpha fixed), 1 skyhook, 2 adaptive, 3 external */
+    vr_controller = 60, /* Integer: 0 passive (alpha fixed), 1 skyhook, 2 adaptive, 3 external,
+                           4 scheduled */
+    /* the scheduled controller (controller 4) */
+    vr_sched_window = 61,
+    vr_sched_split_hz = 62,
+    vr_sched_threshold = 63,
+    vr_sched_hysteresis = 64,
+    vr_alpha_low = 65,
+    vr_alpha_high = 66,
+    vr_low_share_out = 67 /* its estimate: low-frequency share of the stroke-rate energy */
 } ValueReference;
 
 /* default values (case 1 of the study's Table 5.1), also the XML start values */
@@ -88,6 +97,12 @@ typedef enum {
 #define DEF_ADAPTIVE_X0 0.002
 #define DEF_ADAPTIVE_GAIN 1.0
 #define DEF_CONTROLLER 0
+#define DEF_SCHED_WINDOW 3.0
+#define DEF_SCHED_SPLIT_HZ 2.0
+#define DEF_SCHED_THRESHOLD 0.5
+#define DEF_SCHED_HYSTERESIS 0.1
+#define DEF_ALPHA_LOW 11.8
+#define DEF_ALPHA_HIGH 199.0
 
 /* Everything the model knows; lives inside the instance (no global state). */
 typedef struct {
@@ -97,6 +112,7 @@ typedef struct {
     double orifice_d, orifice_t, c_d, alpha_min, alpha_max, actuator_hz, alpha_rate;
     double adaptive_tau, adaptive_x0, adaptive_gain;
     int controller;
+    double sched_window, sched_split_hz, sched_threshold, sched_hysteresis, alpha_low, alpha_high;
     /* inputs: car-side point, bogie-side point (absolute, z up) */
     double z_c, v_c, a_c, z_b, v_b;
     double alpha_cmd;
@@ -108,6 +124,10 @@ typedef struct {
     /* controller state (sampled once per doStep): alpha now, its rate over the last
        step, the running mean square of the stroke */
     double alpha_now, alpha_dot, ms;
+    /* the scheduled controller's estimator: low-passed stroke rate, running mean squares
+       of its low and high parts, the regime (1 long-wave: alpha_high) */
+    double lp, e_low, e_high;
+    int high;
     /* derived from the parameters by model_update_derived() */
     double A, m_F, C_q, m11, m12, m22, rAl, K_o;
 } ModelData;

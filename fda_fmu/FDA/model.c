@@ -77,6 +77,13 @@ static const VarInfo VARS[] = {
     {vr_adaptive_x0, VK_PARAMETER, "adaptive_x0"},
     {vr_adaptive_gain, VK_PARAMETER, "adaptive_gain"},
     {vr_controller, VK_INT_PARAMETER, "controller"},
+    {vr_sched_window, VK_PARAMETER, "sched_window"},
+    {vr_sched_split_hz, VK_PARAMETER, "sched_split_hz"},
+    {vr_sched_threshold, VK_PARAMETER, "sched_threshold"},
+    {vr_sched_hysteresis, VK_PARAMETER, "sched_hysteresis"},
+    {vr_alpha_low, VK_PARAMETER, "alpha_low"},
+    {vr_alpha_high, VK_PARAMETER, "alpha_high"},
+    {vr_low_share_out, VK_OUTPUT, "low_share_out"},
 };
 
 #define N_VARS (sizeof(VARS) / sizeof(VARS[0]))
@@ -142,6 +149,12 @@ void model_set_defaults(ModelData *m) {
     m->adaptive_x0 = DEF_ADAPTIVE_X0;
     m->adaptive_gain = DEF_ADAPTIVE_GAIN;
     m->controller = DEF_CONTROLLER;
+    m->sched_window = DEF_SCHED_WINDOW;
+    m->sched_split_hz = DEF_SCHED_SPLIT_HZ;
+    m->sched_threshold = DEF_SCHED_THRESHOLD;
+    m->sched_hysteresis = DEF_SCHED_HYSTERESIS;
+    m->alpha_low = DEF_ALPHA_LOW;
+    m->alpha_high = DEF_ALPHA_HIGH;
     m->z_c = m->v_c = m->a_c = m->z_b = m->v_b = 0.0;
     m->alpha_cmd = DEF_ALPHA;
     m->da_c = m->dv_b = 0.0;
@@ -154,6 +167,14 @@ void model_start(ModelData *m) {
     m->alpha_now = m->alpha;
     m->alpha_dot = 0.0;
     m->ms = 0.5 * m->adaptive_x0 * m->adaptive_x0;
+    m->lp = m->e_low = m->e_high = 0.0;
+    m->high = 0;
+}
+
+/* the scheduled estimate: e_low / (e_low + e_high), 0 before any energy */
+static double low_share(const ModelData *m) {
+    double tot = m->e_low + m->e_high;
+    return tot > 0.0 ? m->e_low / tot : 0.0;
 }
 
 int model_check_me(const ModelData *m, char *msg, size_t n) {
@@ -198,9 +219,9 @@ int model_check_value(unsigned vr, double value, char *msg, size_t n) {
         }
         break;
     case vr_controller:
-        if (!(value == 0.0 || value == 1.0 || value == 2.0 || value == 3.0)) {
+        if (!(value == 0.0 || value == 1.0 || value == 2.0 || value == 3.0 || value == 4.0)) {
             snprintf(msg, n, "controller = %g is not allowed: must be 0 (passive), 1 (skyhook), "
-                     "2 (adaptive) or 3 (external)", value);
+                     "2 (adaptive), 3 (external) or 4 (scheduled)", value);
             return 1;
         }
         break;
@@ -234,6 +255,36 @@ int model_check_value(unsigned vr, double value, char *msg, size_t n) {
             return 1;
         }
         break;
+    case vr_sched_window:
+        if (!(value >= 0.2 && value <= 60.0)) {
+            snprintf(msg, n, "sched_window = %g is not allowed: must be in [0.2, 60] s", value);
+            return 1;
+        }
+        break;
+    case vr_sched_split_hz:
+        if (!(value >= 0.3 && value <= 10.0)) {
+            snprintf(msg, n, "sched_split_hz = %g is not allowed: must be in [0.3, 10] Hz", value);
+            return 1;
+        }
+        break;
+    case vr_sched_threshold:
+        if (!(value >= 0.0 && value <= 1.0)) {
+            snprintf(msg, n, "sched_threshold = %g is not allowed: must be in [0, 1]", value);
+            return 1;
+        }
+        break;
+    case vr_sched_hysteresis:
+        if (!(value >= 0.0 && value <= 0.5)) {
+            snprintf(msg, n, "sched_hysteresis = %g is not allowed: must be in [0, 0.5]", value);
+            return 1;
+        }
+        break;
+    case vr_alpha_low: case vr_alpha_high:
+        if (!(value > 1.0)) {
+            snprintf(msg, n, "%s = %g is not allowed: must be > 1", name, value);
+            return 1;
+        }
+        break;
     default:
         break;
     }
@@ -244,11 +295,15 @@ int model_check_all(const ModelData *m, char *msg, size_t n) {
     const unsigned vrs[] = {vr_alpha, vr_R, vr_stroke, vr_beta, vr_rho, vr_m_pi, vr_k_pi,
                             vr_atf, vr_internal_step, vr_orifice_d, vr_orifice_t, vr_c_d,
                             vr_alpha_min, vr_alpha_max, vr_actuator_hz, vr_alpha_rate,
-                            vr_adaptive_tau, vr_adaptive_x0, vr_adaptive_gain};
+                            vr_adaptive_tau, vr_adaptive_x0, vr_adaptive_gain,
+                            vr_sched_window, vr_sched_split_hz, vr_sched_threshold,
+                            vr_sched_hysteresis, vr_alpha_low, vr_alpha_high};
     const double vals[] = {m->alpha, m->R, m->stroke, m->beta, m->rho, m->m_pi, m->k_pi,
                            m->atf, m->internal_step, m->orifice_d, m->orifice_t, m->c_d,
                            m->alpha_min, m->alpha_max, m->actuator_hz, m->alpha_rate,
-                           m->adaptive_tau, m->adaptive_x0, m->adaptive_gain};
+                           m->adaptive_tau, m->adaptive_x0, m->adaptive_gain,
+                           m->sched_window, m->sched_split_hz, m->sched_threshold,
+                           m->sched_hysteresis, m->alpha_low, m->alpha_high};
     size_t i;
     double l = m->stroke / (1.0 + 2.0 * m->beta);
     double d_channel = 2.0 * sqrt(m->R * m->R / m->alpha);
@@ -265,6 +320,20 @@ int model_check_all(const ModelData *m, char *msg, size_t n) {
     if (m->controller != 0 && !(m->alpha_min <= m->alpha && m->alpha <= m->alpha_max)) {
         snprintf(msg, n, "alpha = %g is not allowed with a controller: must be in [alpha_min, "
                  "alpha_max] = [%g, %g]", m->alpha, m->alpha_min, m->alpha_max);
+        return 1;
+    }
+    if (m->controller == 4 && !(m->sched_threshold - 0.5 * m->sched_hysteresis > 0.0 &&
+                                m->sched_threshold + 0.5 * m->sched_hysteresis < 1.0)) {
+        snprintf(msg, n, "sched_threshold = %g with sched_hysteresis = %g is not allowed: "
+                 "threshold -+ hysteresis/2 must lie inside (0, 1)", m->sched_threshold,
+                 m->sched_hysteresis);
+        return 1;
+    }
+    if (m->controller == 4 && !(m->alpha_min <= m->alpha_low && m->alpha_low <= m->alpha_high &&
+                                m->alpha_high <= m->alpha_max)) {
+        snprintf(msg, n, "alpha_low = %g, alpha_high = %g are not allowed: must be alpha_min <= "
+                 "alpha_low <= alpha_high <= alpha_max = [%g, %g]", m->alpha_low, m->alpha_high,
+                 m->alpha_min, m->alpha_max);
         return 1;
     }
     if (m->controller != 0 && m->orifice_d > 0.0) {
@@ -371,6 +440,9 @@ static double alpha_command(const ModelData *m, double v_c, double v_rel) {
     case 3:
         cmd = m->alpha_cmd;
         break;
+    case 4:
+        cmd = m->high ? m->alpha_high : m->alpha_low;
+        break;
     default:
         cmd = m->alpha;
         break;
@@ -397,6 +469,19 @@ static void controller_step(ModelData *m, double h, double *a0, double *ad) {
     m->alpha_now = a1;
     m->alpha_dot = *ad;
     m->ms += (h / m->adaptive_tau) * (s_rel * s_rel - m->ms);
+    if (m->controller == 4) {
+        /* the law of ngt_fullcar.fda.schedule_update */
+        double c = -expm1(-2.0 * FDA_PI * m->sched_split_hz * h), hp, g, share;
+        double half = 0.5 * m->sched_hysteresis;
+        m->lp += c * (v_rel - m->lp);
+        hp = v_rel - m->lp;
+        g = h / m->sched_window;
+        m->e_low += g * (m->lp * m->lp - m->e_low);
+        m->e_high += g * (hp * hp - m->e_high);
+        share = low_share(m);
+        if (share > m->sched_threshold + half) m->high = 1;
+        else if (share < m->sched_threshold - half) m->high = 0;
+    }
 }
 
 int model_set_real(ModelData *m, unsigned vr, double value) {
@@ -420,6 +505,12 @@ int model_set_real(ModelData *m, unsigned vr, double value) {
     case vr_adaptive_tau: m->adaptive_tau = value; break;
     case vr_adaptive_x0: m->adaptive_x0 = value; break;
     case vr_adaptive_gain: m->adaptive_gain = value; break;
+    case vr_sched_window: m->sched_window = value; break;
+    case vr_sched_split_hz: m->sched_split_hz = value; break;
+    case vr_sched_threshold: m->sched_threshold = value; break;
+    case vr_sched_hysteresis: m->sched_hysteresis = value; break;
+    case vr_alpha_low: m->alpha_low = value; break;
+    case vr_alpha_high: m->alpha_high = value; break;
     case vr_alpha_cmd_in: m->alpha_cmd = value; return 0;
     case vr_car_pos_in: m->z_c = value; return 0;
     case vr_carvel_in: m->v_c = value; return 0;
@@ -448,6 +539,13 @@ int model_get_real(const ModelData *m, unsigned vr, double *value) {
     case vr_adaptive_tau: *value = m->adaptive_tau; return 0;
     case vr_adaptive_x0: *value = m->adaptive_x0; return 0;
     case vr_adaptive_gain: *value = m->adaptive_gain; return 0;
+    case vr_sched_window: *value = m->sched_window; return 0;
+    case vr_sched_split_hz: *value = m->sched_split_hz; return 0;
+    case vr_sched_threshold: *value = m->sched_threshold; return 0;
+    case vr_sched_hysteresis: *value = m->sched_hysteresis; return 0;
+    case vr_alpha_low: *value = m->alpha_low; return 0;
+    case vr_alpha_high: *value = m->alpha_high; return 0;
+    case vr_low_share_out: *value = low_share(m); return 0;
     case vr_alpha_cmd_in: *value = m->alpha_cmd; return 0;
     case vr_alpha_out: *value = m->alpha_now; return 0;
     case vr_actuator_power_out:
@@ -580,6 +678,7 @@ int model_gradient(const ModelData *m, unsigned vr, double g[N_KNOWNS]) {
         return 0;
     case vr_alpha_out:
     case vr_actuator_power_out:
+    case vr_low_share_out:
         return 1; /* not offered: alpha moves only in doStep */
     case vr_der_z_pi:
         g[6] = 1.0;

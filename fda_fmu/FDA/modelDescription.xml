@@ -4,7 +4,7 @@
   modelName="FDA"
   description="Fluid Dynamic Absorber (FDA) between a car-body point and a bogie-frame point: fluid inertia (M_f), quadratic pressure loss C_q v|v| and the plunger spring k_pi; plunger integrated inside. All positions are absolute vertical, z up; forces are the forces ON the car body and ON the bogie frame, positive up. Gravity on fluid and plunger is neglected (no preload)."
   author="ngt_fullcar"
-  version="1.1"
+  version="1.2"
   license="BSD-3-Clause"
   generationTool="ngt_fullcar fda_fmu (hand-written C99, own FMI 2.0 glue)"
   guid="{bb5143f2-8881-4aaf-aa88-ff4f068c1844}"
@@ -150,13 +150,27 @@
     <!-- 37 --> <ScalarVariable name="adaptive_gain" valueReference="59" causality="parameter" variability="fixed" initial="exact"
       description="adaptive controller: alpha_cmd = alpha (1 + g (X/x0 - 1)), gain g in [-4, 4]"><Real unit="1" start="1"/></ScalarVariable>
     <!-- 38 --> <ScalarVariable name="controller" valueReference="60" causality="parameter" variability="fixed" initial="exact"
-      description="cross-section controller, sampled once per doStep (co-simulation only): 0 passive (alpha fixed), 1 on-off skyhook, 2 stroke-adaptive, 3 external (alpha_cmd_in)"><Integer start="0" min="0" max="3"/></ScalarVariable>
+      description="cross-section controller, sampled once per doStep (co-simulation only): 0 passive (alpha fixed), 1 on-off skyhook, 2 stroke-adaptive, 3 external (alpha_cmd_in), 4 scheduled on the wavelength content"><Integer start="0" min="0" max="4"/></ScalarVariable>
     <!-- 39 --> <ScalarVariable name="alpha_cmd_in" valueReference="15" causality="input" variability="continuous"
       description="alpha command of controller 3, clipped to [alpha_min, alpha_max]"><Real unit="1" start="50"/></ScalarVariable>
     <!-- 40 --> <ScalarVariable name="alpha_out" valueReference="25" causality="output" variability="continuous" initial="calculated"
       description="area ratio now (the design alpha unless a controller moves it)"><Real unit="1"/></ScalarVariable>
     <!-- 41 --> <ScalarVariable name="actuator_power_out" valueReference="26" causality="output" variability="continuous" initial="calculated"
       description="power the cross-section actuator puts into the fluid, -1/2 alpha' (rho A l) (v_rel^2 - v_c^2/alpha^2)"><Real unit="W"/></ScalarVariable>
+    <!-- 42 --> <ScalarVariable name="sched_window" valueReference="61" causality="parameter" variability="fixed" initial="exact"
+      description="scheduled controller: window (time constant) of the running energies, in [0.2, 60]"><Real unit="s" start="3"/></ScalarVariable>
+    <!-- 43 --> <ScalarVariable name="sched_split_hz" valueReference="62" causality="parameter" variability="fixed" initial="exact"
+      description="scheduled controller: first-order low-pass splitting low from high stroke-rate content, in [0.3, 10]"><Real unit="Hz" start="2"/></ScalarVariable>
+    <!-- 44 --> <ScalarVariable name="sched_threshold" valueReference="63" causality="parameter" variability="fixed" initial="exact"
+      description="scheduled controller: low-frequency share of the stroke-rate energy above which alpha goes to alpha_high, in [0, 1]"><Real unit="1" start="0.5"/></ScalarVariable>
+    <!-- 45 --> <ScalarVariable name="sched_hysteresis" valueReference="64" causality="parameter" variability="fixed" initial="exact"
+      description="scheduled controller: width of the switching band around the threshold, in [0, 0.5]"><Real unit="1" start="0.1"/></ScalarVariable>
+    <!-- 46 --> <ScalarVariable name="alpha_low" valueReference="65" causality="parameter" variability="fixed" initial="exact"
+      description="scheduled controller: alpha of the short-wave regime, in [alpha_min, alpha_high]"><Real unit="1" start="11.8"/></ScalarVariable>
+    <!-- 47 --> <ScalarVariable name="alpha_high" valueReference="66" causality="parameter" variability="fixed" initial="exact"
+      description="scheduled controller: alpha of the long-wave regime, in [alpha_low, alpha_max]"><Real unit="1" start="199"/></ScalarVariable>
+    <!-- 48 --> <ScalarVariable name="low_share_out" valueReference="67" causality="output" variability="continuous" initial="calculated"
+      description="scheduled controller: its estimate, the low-frequency share of the stroke-rate energy"><Real unit="1"/></ScalarVariable>
   </ModelVariables>
 
   <ModelStructure>
@@ -168,6 +182,7 @@
       <Unknown index="20" dependencies="12 23" dependenciesKind="dependent dependent"/>
       <Unknown index="40" dependencies=""/>
       <Unknown index="41" dependencies="12 23" dependenciesKind="dependent dependent"/>
+      <Unknown index="48" dependencies=""/>
     </Outputs>
     <Derivatives>
       <Unknown index="22" dependencies="23" dependenciesKind="constant"/>
@@ -186,6 +201,7 @@
       <Unknown index="27" dependencies="1 2 3 4 5 6"/>
       <Unknown index="40" dependencies="1"/>
       <Unknown index="41"/>
+      <Unknown index="48"/>
     </InitialUnknowns>
   </ModelStructure>
 

@@ -95,10 +95,12 @@ def add_run_options(p: argparse.ArgumentParser, seed: bool = True) -> None:
     g.add_argument("--variant", choices=("passive", "orifice", "active"), default=None,
                    help="passive: the study's FDA (default); orifice: with an orifice of "
                         "--orifice-d-mm in the channel; active: controlled cross-section")
-    g.add_argument("--controller", choices=("passive", "skyhook", "adaptive"), default=None,
+    g.add_argument("--controller", choices=("passive", "skyhook", "adaptive", "scheduled"),
+                   default=None,
                    help="controller of --variant active: passive (alpha fixed), skyhook (on-off "
                         "between alpha_min and alpha_max), adaptive (alpha from the running "
-                        "stroke amplitude)")
+                        "stroke amplitude), scheduled (alpha_low or alpha_high from the "
+                        "wavelength content; sched_* in [fda], docs/model/scheduled_fda.md)")
     g.add_argument("--orifice-d-mm", type=float, default=None,
                    help="orifice diameter [mm] of --variant orifice (at most the channel's)")
 

@@ -15,6 +15,8 @@ Rebuild a study's files from its stored result (RESULT) without simulating anyth
   fda_variants  (fda_variants.json): fda_variants.md and fda_variants/ (PNG, index.html)
   optimization  (optimization/optimization.json): optimization/ (markdown, CSV, PNG,
                 verified.json, index.html)
+  active_robust (active_robust/active_robust.json): active_robust/ (markdown, PNG,
+                verified.json, index.html)
 
 Use it after a change of the rendering (tables, plots, the HTML template); a change
 of the model needs the study itself (ngt-fullcar results --only STEP).
@@ -30,7 +32,8 @@ def register(sub) -> None:
                        description=HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("result", metavar="RESULT", nargs="?", default="results/table_5_2.json",
                    help="a stored result: table_5_2.json, fda_variants.json or "
-                        "optimization/optimization.json (default results/table_5_2.json)")
+                        "optimization/optimization.json or active_robust/active_robust.json (default "
+                        "results/table_5_2.json)")
     p.add_argument("--cache", default=".ngt_cache/runs", metavar="DIR",
                    help="run cache with the time series, for table52 (default .ngt_cache/runs)")
     p.add_argument("--out", default=None, metavar="DIR",

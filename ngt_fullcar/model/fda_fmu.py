@@ -61,7 +61,11 @@ SIGN_MODE_CODES = {"exact": 0, "atan": 1}
 VARIANT_PARAMETERS = ("orifice_d", "orifice_t", "c_d", "alpha_min", "alpha_max", "actuator_hz",
                       "alpha_rate", "adaptive_tau", "adaptive_x0", "adaptive_gain")
 #: the FMU's Integer ``controller``
-CONTROLLER_CODES = {"passive": 0, "skyhook": 1, "adaptive": 2, "external": 3}
+CONTROLLER_CODES = {"passive": 0, "skyhook": 1, "adaptive": 2, "external": 3, "scheduled": 4}
+#: the scheduled controller's Real parameters, set only when it runs (an FMU without
+#: them runs every other controller)
+SCHEDULE_PARAMETERS = ("sched_window", "sched_split_hz", "sched_threshold", "sched_hysteresis",
+                       "alpha_low", "alpha_high")
 #: outputs of the controlled cross-section
 VARIANT_OUTPUTS = ("alpha_out", "actuator_power_out")
 
@@ -223,6 +227,11 @@ class FDAFmuBank:
             missing = [n for n in need if n not in vars_]
             raise FMUError(f"FMU {str(fmu_path)!r} cannot run the {odd[0].variant} variant: it "
                            f"lacks {', '.join(missing)} (fda_fmu/FDA/readme.md)")
+        if any(f.controller == "scheduled" and f.variant == "active" for f in fdas):
+            missing = [n for n in SCHEDULE_PARAMETERS if n not in vars_]
+            if missing:
+                raise FMUError(f"FMU {str(fmu_path)!r} cannot run the scheduled controller: it "
+                               f"lacks {', '.join(missing)} (fda_fmu/FDA/readme.md)")
         self.n = len(fdas)
         self.fdas = fdas
         self.fmu_path = fmu_path
@@ -352,6 +361,9 @@ class FDAFmuBank:
                     vv, code = variant_values(fda)
                     s.setReal([vs[x].valueReference for x in VARIANT_PARAMETERS], vv)
                     s.setInteger([vs["controller"].valueReference], [code])
+                    if code == CONTROLLER_CODES["scheduled"]:
+                        s.setReal([vs[x].valueReference for x in SCHEDULE_PARAMETERS],
+                                  [float(getattr(fda, x)) for x in SCHEDULE_PARAMETERS])
                 s.setReal([vs[x].valueReference for x in INPUT_NAMES], [float(x) for x in u[i]])
                 if "z_pi" in vs and "v_pi" in vs:
                     s.setReal([vs["z_pi"].valueReference, vs["v_pi"].valueReference],

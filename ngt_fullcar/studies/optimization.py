@@ -201,11 +201,22 @@ class OptimizationConfig:
         return list(self.bounds)
 
 
-def check_bounds(bounds: dict) -> None:
-    """One line naming the variable for unknown, inverted, empty or non-physical bounds."""
+def check_bound_table(bounds, known, required=None) -> None:
+    """One line naming the variable of a bounds table that is unknown, malformed,
+    inverted or missing (the check every search's bounds share).
+
+    Parameters
+    ----------
+    bounds : object
+        The table as given: variable name -> [low, high].
+    known : iterable of str
+        The variables allowed.
+    required : iterable of str, optional
+        The variables that must be given (default: ``known``).
+    """
+    known = list(known)
     if not isinstance(bounds, dict):
         raise ParameterError("bounds must be a table name = [low, high]")
-    known = {**DEFAULT_BOUNDS, **OPTIONAL_BOUNDS}
     for name, b in bounds.items():
         if name not in known:
             raise ParameterError(f"bounds.{name} is not allowed: unknown variable (known: "
@@ -218,10 +229,16 @@ def check_bounds(bounds: dict) -> None:
         if not lo < hi:
             raise ParameterError(f"bounds.{name} = [{lo:g}, {hi:g}] is not allowed: low must be "
                                  "below high (an inverted or empty range)")
-    for name in DEFAULT_BOUNDS:
+    need = known if required is None else list(required)
+    for name in need:
         if name not in bounds:
             raise ParameterError(f"bounds.{name} is missing: every one of "
-                                 f"{', '.join(DEFAULT_BOUNDS)} needs a range")
+                                 f"{', '.join(need)} needs a range")
+
+
+def check_bounds(bounds: dict) -> None:
+    """One line naming the variable for unknown, inverted, empty or non-physical bounds."""
+    check_bound_table(bounds, {**DEFAULT_BOUNDS, **OPTIONAL_BOUNDS}, DEFAULT_BOUNDS)
     phys = {"alpha": (1.0, "> 1"), "R": (0.0, "> 0"), "stroke": (0.0, "> 0"),
             "beta": (0.0, "> 0"), "k_pi": (0.0, "> 0"), "m_pi": (0.0, "> 0"),
             "c_secondary": (0.0, "> 0")}
@@ -426,7 +443,7 @@ def _make_problem(cfg: OptimizationConfig, base: dict, runner=None):
 
 def search(cfg: OptimizationConfig, base: dict, jobs: int = 1, scheduler: str | None = None,
            checkpoint: Path | None = None, progress: bool = True, make_problem=None,
-           stamp: str | None = None) -> dict:
+           stamp: str | None = None, sampling=None) -> dict:
     """NSGA-II on the quasi-linear model; resumes from ``checkpoint`` (one per generation).
 
     Parameters
@@ -442,6 +459,8 @@ def search(cfg: OptimizationConfig, base: dict, jobs: int = 1, scheduler: str | 
         ``make_problem(cfg, base, runner)`` -> a pymoo problem (default this module's).
     stamp : str, optional
         What a checkpoint must match (default ``fingerprint`` of ``cfg``).
+    sampling : array (pop_size, n_var), optional
+        The first population (default pymoo's random sampling).
     """
     from pymoo.algorithms.moo.nsga2 import NSGA2
     from pymoo.termination import get_termination
@@ -471,7 +490,8 @@ def search(cfg: OptimizationConfig, base: dict, jobs: int = 1, scheduler: str | 
         except Exception:  # noqa: BLE001 - a damaged checkpoint: start again
             algo = None
     if algo is None:
-        algo = NSGA2(pop_size=cfg.pop_size)
+        algo = NSGA2(pop_size=cfg.pop_size) if sampling is None else \
+            NSGA2(pop_size=cfg.pop_size, sampling=sampling)
         algo.setup(problem, termination=get_termination("n_gen", cfg.n_gen), seed=cfg.seed,
                    verbose=False)
     bar = None

@@ -52,7 +52,7 @@ from ..track.psd import erri_psd
 from ..vehicle import describe
 from .base import Result
 from .nonlinear_stability import NonlinearConfig, run_down
-from .optimization import search, spread
+from .optimization import check_bound_table, search, spread
 from .running_safety import on_real_profiles
 from .yaw_fda import with_yaw_damper, yaw_tables
 
@@ -92,24 +92,7 @@ class YawOptConfig:
 
     def __post_init__(self):
         b = self.bounds
-        if not isinstance(b, dict):
-            raise ParameterError("bounds must be a table name = [low, high]")
-        for name, v in b.items():
-            if name not in DEFAULT_BOUNDS:
-                raise ParameterError(f"bounds.{name} is not allowed: unknown variable (known: "
-                                     f"{', '.join(DEFAULT_BOUNDS)})")
-            if (not isinstance(v, (list, tuple)) or len(v) != 2 or not all(
-                    isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
-                    for x in v)):
-                raise ParameterError(f"bounds.{name} = {v!r} is not allowed: must be [low, high] "
-                                     "numbers")
-            if not v[0] < v[1]:
-                raise ParameterError(f"bounds.{name} = [{v[0]:g}, {v[1]:g}] is not allowed: low "
-                                     "must be below high")
-        for name in DEFAULT_BOUNDS:
-            if name not in b:
-                raise ParameterError(f"bounds.{name} is missing: every one of "
-                                     f"{', '.join(DEFAULT_BOUNDS)} needs a range")
+        check_bound_table(b, DEFAULT_BOUNDS)
         for name, lim in (("alpha", 1.0), ("R", 0.0), ("stroke", 0.0), ("beta", 0.0),
                           ("k_pi", 0.0), ("m_pi", 0.0)):
             if not b[name][0] > lim:

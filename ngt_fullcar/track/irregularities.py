@@ -202,6 +202,42 @@ class RailIrregularities:
         return self.vertical - self.semi_width * self.crosslevel
 
 
+def long_wave_weight(x, start: float, ramp: float) -> tuple[np.ndarray, np.ndarray]:
+    """Weight of a mixed track's long waves and its slope: 0 before ``start``, 1 after
+    ``start + ramp``, a raised cosine between.
+
+    Parameters
+    ----------
+    x : array
+        Track positions [m].
+    start, ramp : float
+        Where the long waves begin to fade in, and over what length [m].
+    """
+    u = np.clip((np.asarray(x, float) - start) / ramp, 0.0, 1.0)
+    w = 0.5 - 0.5 * np.cos(np.pi * u)
+    dw = np.where((u > 0) & (u < 1), 0.5 * np.pi / ramp * np.sin(np.pi * u), 0.0)
+    return w, dw
+
+
+def _profile(n: int, track: TrackParams, psd, ss) -> tuple[np.ndarray, np.ndarray]:
+    """One irregularity over n points: the band, or a mixed track's two parts.
+
+    A mixed track sums the band [lambda_min, mixed_split] and, weighted by
+    ``long_wave_weight``, (mixed_split, lambda_max]: both from generators of the same
+    seed sequence, so every component keeps the phase it has in the plain band (the
+    phases are drawn for every bin), and past the fade-in the profile is the plain one.
+    """
+    lo, hi, dx = track.lambda_min, track.lambda_max, track.dx
+    if not track.long_waves_from > 0:
+        return synthesize(n, dx, psd, lo, hi, np.random.default_rng(ss), n)
+    split = track.mixed_split
+    zs, dzs = synthesize(n, dx, psd, lo, split, np.random.default_rng(ss), n)
+    # the bin at exactly split belongs to the short part
+    zl, dzl = synthesize(n, dx, psd, split * (1 + 1e-12), hi, np.random.default_rng(ss), n)
+    w, dw = long_wave_weight(np.arange(n) * dx, track.long_waves_from, hi)
+    return zs + w * zl, dzs + w * dzl + dw * zl
+
+
 def rail_irregularities(track: TrackParams, seed: int, length: float = SYNTHESIS_LENGTH,
                         semi_width: float = 0.75, alignment: bool = False) -> RailIrregularities:
     """Left/right rail irregularities from independent vertical and crosslevel realizations.
@@ -229,12 +265,9 @@ def rail_irregularities(track: TrackParams, seed: int, length: float = SYNTHESIS
     check_positive("semi_width", semi_width)
     n = max(2, math.ceil(length / track.dx - 1e-9))
     ss_vertical, ss_cross, ss_align = np.random.SeedSequence(int(seed)).spawn(3)
-    zv, dzv = synthesize(n, track.dx, track.psd_vertical, track.lambda_min,
-                         track.lambda_max, np.random.default_rng(ss_vertical), n)
-    ph, dph = synthesize(n, track.dx, track.psd_crosslevel, track.lambda_min,
-                         track.lambda_max, np.random.default_rng(ss_cross), n)
+    zv, dzv = _profile(n, track, track.psd_vertical, ss_vertical)
+    ph, dph = _profile(n, track, track.psd_crosslevel, ss_cross)
     ya = dya = None
     if alignment:
-        ya, dya = synthesize(n, track.dx, track.psd_lateral, track.lambda_min,
-                             track.lambda_max, np.random.default_rng(ss_align), n)
+        ya, dya = _profile(n, track, track.psd_lateral, ss_align)
     return RailIrregularities(track.dx, zv, dzv, ph, dph, float(semi_width), ya, dya)
