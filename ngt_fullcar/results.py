@@ -464,6 +464,10 @@ LAYOUTS = {"table52": {"rows": list, "stats": dict, "seeds": list, "ranking": di
                              "search_reference": dict}}
 
 
+#: layout keys whose entries are plain values (names, numbers), not records
+PLAIN_KEYS = ("seeds", "variables", "objectives", "search", "cost")
+
+
 def check_layout(result: Result, where) -> None:
     """One line naming the first key of ``result`` that lacks its layout (``LAYOUTS``).
 
@@ -483,8 +487,7 @@ def check_layout(result: Result, where) -> None:
             raise ParameterError(f"RESULT {where}: {key} is missing or not a JSON "
                                  f"{'array' if kind is list else 'object'}")
         items = v if kind is list else list(v.values())
-        if key not in ("seeds", "variables", "objectives") and not all(isinstance(x, dict)
-                                                                       for x in items):
+        if key not in PLAIN_KEYS and not all(isinstance(x, dict) for x in items):
             raise ParameterError(f"RESULT {where}: every entry of {key} must be a JSON object")
     if result.kind == "table52" and not result.data["rows"]:
         raise ParameterError(f"RESULT {where}: rows is empty")

@@ -398,3 +398,30 @@ def test_first_population_starts_from_the_passive_front():
     lo = np.array([cfg.bounds[n][0] for n in names])
     hi = np.array([cfg.bounds[n][1] for n in names])
     assert np.all(X >= lo) and np.all(X <= hi)
+
+
+@pytest.mark.slow
+def test_quick_study_end_to_end(tmp_path, capsys):
+    # the whole chain on the real car, shortened (about a minute on 1 core): the files,
+    # the format of verified.json, and the reference's verified reductions against the
+    # passive optimization's own verification of pareto1 (10 seeds of 100 s there, 2 of
+    # 20 s here: measured 0.03 points apart; 0.3 allows the seeds' scatter)
+    from ngt_fullcar.cli import main
+    assert main(["active-robust", "--quick", "--jobs", "1", "--out", str(tmp_path / "o"),
+                 "--cache", str(tmp_path / "c")]) == 0
+    out = capsys.readouterr().out
+    assert "wrote 7 files" in out
+    d = tmp_path / "o" / "active_robust"
+    v = json.loads((d / "verified.json").read_text())
+    assert [x["label"] for x in v["designs"]][:2] == ["reference (robust passive)",
+                                                     "passive at alpha 198.9"]
+    ref = v["designs"][0]["time_domain"]
+    passive = json.loads(Path(A.PASSIVE_RESULT).read_text())
+    p1 = next(x for x in passive["designs"] if x["best_robust"])["time_domain"]
+    for name in ("3-25m@400", "3-150m@400"):
+        assert_allclose(ref[name]["reduction_mean_pct"], p1[name]["reduction_mean_pct"],
+                        atol=0.3, err_msg=name)
+    assert v["designs"][2]["fda"]["controller"] == "scheduled"
+    r = json.loads((d / "active_robust.json").read_text())
+    assert r["cost"]["scaling"]["wall_s"].keys() == {"1", "2"}
+    assert r["mixed_track"]["scheduled"]["alpha"]

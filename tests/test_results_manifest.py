@@ -71,6 +71,20 @@ def test_report_rebuilds_the_variants_files_from_the_stored_result(tmp_path):
     assert (tmp_path / "fda_variants" / "reductions.png").stat().st_size > 5000
 
 
+def test_report_rebuilds_the_optimization_files_from_the_stored_result(tmp_path):
+    """The optimization's stored result, whose ``search`` table holds plain numbers, is
+    rebuilt: the markdown and verified.json equal the committed ones."""
+    from ngt_fullcar.cli import main
+    (tmp_path / "optimization").mkdir()
+    shutil.copy(RESULTS / "optimization" / "optimization.json",
+                tmp_path / "optimization" / "optimization.json")
+    assert main(["report", str(tmp_path / "optimization" / "optimization.json")]) == 0
+    for name in ("optimization.md", "verified.json"):
+        assert ((tmp_path / "optimization" / name).read_text()
+                == (RESULTS / "optimization" / name).read_text()), name
+    assert (tmp_path / "optimization" / "index.html").stat().st_size > 5000
+
+
 def test_report_refuses_a_study_it_cannot_rebuild(tmp_path, capsys):
     from ngt_fullcar.cli import main
     (tmp_path / "q.json").write_text(json.dumps({"kind": "quarter_car_tables", "meta": {}}))
