@@ -103,8 +103,14 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "func", None):
         parser.print_help()
         return 0
+    args._argv = argv                      # what the outputs name as their command
     # SIGTERM (a kill, a scheduler) ends the run like Ctrl-C: one line, nothing half-written
     signal.signal(signal.SIGTERM, signal.default_int_handler)
+    return _run(args)
+
+
+def _run(args) -> int:
+    """``args.func(args)``, its failures as one line and an exit code."""
     try:
         return int(args.func(args) or 0)
     except UserError as exc:

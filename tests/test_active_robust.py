@@ -362,7 +362,12 @@ def test_pipeline_on_a_synthetic_car(tmp_path):
     # resumed: the search's checkpoint says it is done, so it evaluates only the front
     # again (the runs are the runner's cache's business), never a new generation
     n1 = runner.n
-    A.compute(cfg, runner, checkpoint=tmp_path / "ck.pkl", progress=False, measure_scaling=False)
+    res2 = A.compute(cfg, runner, checkpoint=tmp_path / "ck.pkl", progress=False,
+                     measure_scaling=False)
+    # and its history and cost are the whole search's (kept beside the checkpoint)
+    assert res2.data["cost"]["search_runs"] == d["cost"]["search_runs"]
+    assert len(res2.data["front"]) == len(d["front"])
+    assert res2.data["designs"][2]["fda"] == d["designs"][2]["fda"]
     n_search = len(cfg.scenarios) * (1 + 2)           # baseline + the two references
     assert runner.n - n1 < n1, (n1, runner.n)
     assert runner.n - n1 >= n_search
@@ -380,10 +385,14 @@ def test_margins_and_the_choice_of_designs():
     worst, target, per = A.margins(red, ref, scen)
     # by hand: margins 2, 2 in 3-25 m; 2 at 3-150/400 and 10 at 3-150/440 -> target 6
     assert worst == 2.0 and target == 6.0 and per["3-150m@440"] == 10.0
-    hist = [{"worst_margin": -1.0, "target_margin": 9.0}, {"worst_margin": 0.5, "target_margin": 3.0},
-            {"worst_margin": 0.0, "target_margin": 4.0}, {"worst_margin": -0.2, "target_margin": 8.0}]
-    # losing nowhere first, by target margin; then the rest by worst margin
-    assert A.choose(hist, [0, 1, 2, 3], 3) == [2, 1, 3]
+    hist = [{"worst_margin": -1.5, "target_margin": 9.0}, {"worst_margin": 0.5, "target_margin": 3.0},
+            {"worst_margin": 0.0, "target_margin": 4.0}, {"worst_margin": -0.2, "target_margin": 8.0},
+            {"worst_margin": 0.02, "target_margin": 3.95}, {"worst_margin": -3.0, "target_margin": 12.0}]
+    # the best safe one (2: target 4), the best near-safe one (3: -0.2 >= -1, target 8),
+    # then by worst margin: 1 (0.5); 4 is a duplicate of 2 (both margins within 0.1)
+    assert A.choose(hist, list(range(6)), 3) == [2, 3, 1]
+    assert A.choose(hist, list(range(6)), 5) == [2, 3, 1, 0, 5]
+    assert A.choose(hist, [0, 5], 2) == [0, 5]          # nothing safe: by worst margin
 
 
 def test_first_population_starts_from_the_passive_front():
@@ -424,4 +433,30 @@ def test_quick_study_end_to_end(tmp_path, capsys):
     assert v["designs"][2]["fda"]["controller"] == "scheduled"
     r = json.loads((d / "active_robust.json").read_text())
     assert r["cost"]["scaling"]["wall_s"].keys() == {"1", "2"}
-    assert r["mixed_track"]["scheduled"]["alpha"]
+    assert len(r["mixed_track"]["scheduled"]["alpha"]) == 4
+
+
+def test_fmu_reports_the_estimate_of_the_python_law():
+    # the FMU's low_share_out after 2 s of prescribed motion equals the share of
+    # schedule_update replayed on the reference's stroke rate (the same law in C and
+    # Python; the trajectories agree to 2e-6 of the peak, so the shares to ~1e-5)
+    from ngt_fullcar.model.fda_fmu import FDAFmuBank, harmonic_with_rates
+    f = CASE5.replace(variant="active", controller="scheduled", sched_window=0.5,
+                      sched_threshold=0.3)
+    full = harmonic_with_rates(0.004, 0.008, 1.7, 0.4)
+    dt = 1e-3
+    t = np.arange(0, 2.0 + dt / 2, dt)
+    m = np.array([full(x) for x in t])
+    with FDAFmuBank(None, [f], internal_step=5e-5) as bank:
+        bank.initialize(0.0, m[0:1, :5])
+        for k in range(len(t) - 1):
+            bank.step(t[k], dt, m[k:k + 1, :5], m[k:k + 1, 5:])
+        vr = bank._vars["low_share_out"].valueReference
+        share_fmu = bank.slaves[0].getReal([vr])[0]
+    ref = F.reference_response(f, lambda x: full(x)[:5], t, z_pi0=m[0, 3], v_pi0=m[0, 4],
+                               alpha_hold="end")
+    st = ControllerState.start(f)
+    for k in range(len(t) - 1):
+        F.schedule_update(f, st, ref["v_pi"][k] - m[k, 1], dt)
+    assert 0.2 < share_fmu < 0.9
+    assert_allclose(share_fmu, st.low_share()[0], rtol=1e-4)

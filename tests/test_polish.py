@@ -105,3 +105,15 @@ def test_the_lazy_command_table_matches_the_modules():
                        capture_output=True, text=True, timeout=60)
     assert r.stdout.strip().splitlines()[-1] == "['ngt_fullcar.commands']" or \
         r.stdout.strip().splitlines()[-1] == "[]"
+
+
+def test_outputs_name_the_command_main_was_given(tmp_path, monkeypatch):
+    # a scenario script calls cli.main with its own list: the files name that command,
+    # not the script's sys.argv (here pytest's, made obviously wrong)
+    import json
+    from ngt_fullcar.cli import main
+    monkeypatch.setattr("sys.argv", ["scenario.py", "--jobs", "2"])
+    out = tmp_path / "c"
+    assert main(["contact", "--out", str(out)]) == 0
+    meta = json.loads((out / "contact.json").read_text())["meta"]
+    assert meta["command"] == f"ngt-fullcar contact --out {out}"

@@ -61,7 +61,7 @@ def main(args) -> int:
     out = Path(args.out or ("out/active-quick" if args.quick else "results"))
     ref, high = A.references(Path(args.passive))
     kw = {k: v for k, v in (("pop_size", args.pop_size), ("n_gen", args.n_gen)) if v is not None}
-    cmd = command_line()
+    cmd = command_line(args)
     cfg = (A.quick_config(ref, high, command=cmd, **kw) if args.quick
            else A.ActiveRobustConfig(reference=ref, high_alpha=high, command=cmd, **kw))
     check_writable(out / "active_robust", "--out")

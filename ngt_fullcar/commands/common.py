@@ -46,10 +46,19 @@ FLAG_OF = {f"{sec}.{field}": "--" + flag.replace("_", "-")
            for flag, (sec, field, _) in RUN_FLAGS.items()}
 
 
-def command_line() -> str:
-    """The command as the user typed it (``ngt-fullcar ...``), for the outputs' headers."""
-    args = sys.argv[1:]
-    return "ngt-fullcar " + " ".join(shlex.quote(a) for a in args) if args else "ngt-fullcar"
+def command_line(args=None) -> str:
+    """The command as the user typed it (``ngt-fullcar ...``), for the outputs' headers.
+
+    Parameters
+    ----------
+    args : argparse.Namespace, optional
+        The parsed arguments: ``ngt_fullcar.cli.main`` keeps the list it was called with
+        in ``args._argv`` (a scenario script passes its own list, and ``sys.argv`` is then
+        the script's); without it, ``sys.argv``.
+    """
+    argv = getattr(args, "_argv", None)
+    argv = sys.argv[1:] if argv is None else argv
+    return "ngt-fullcar " + " ".join(shlex.quote(a) for a in argv) if argv else "ngt-fullcar"
 
 
 def add_run_options(p: argparse.ArgumentParser, seed: bool = True) -> None:

@@ -86,7 +86,7 @@ def main(args) -> int:
         for k, flag in names.items():
             msg = msg.replace(f"wheelrail.{k}", flag).replace(k, flag) if k in msg else msg
         raise ParameterError(msg) from None
-    cfg = contact_geometry.ContactConfig(args.profile, wr, args.vehicle, command=command_line())
+    cfg = contact_geometry.ContactConfig(args.profile, wr, args.vehicle, command=command_line(args))
     cfg.validate()
     g = cfg.geometry()            # reads the profile files: their errors come before the work
     out = check_writable(args.out, "--out")

@@ -68,7 +68,7 @@ def main(args) -> int:
     if args.scenario:
         out = check_writable(args.out, "--out")
         cfg = DM.DesignMethodConfig(nonlinear=False if args.quasi_linear_only else None)
-        result = DM.compute(cfg, progress=True, command=command_line())
+        result = DM.compute(cfg, progress=True, command=command_line(args))
         render.write(result, out)
         for r in result["tuned_k_pi"]:
             st = r["k_pi_study_N_m"]

@@ -57,7 +57,7 @@ def register(sub) -> None:
 
 def main(args) -> int:
     out = Path(args.out or ("out/optimize-quick" if args.quick else "results"))
-    cmd = command_line()
+    cmd = command_line(args)
     if args.config:
         cfg = O.config_from_toml(args.config, command=cmd)
         if args.quick:

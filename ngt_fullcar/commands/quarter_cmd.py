@@ -102,7 +102,7 @@ def main(args) -> int:
         out = check_writable(out_dir, "--out")
         result = study.compute(seeds=tuple(range(1, args.seeds + 1)), duration=args.duration_s,
                                step=args.step_s, contact=args.contact, runner=Runner(jobs=args.jobs),
-                               command=command_line())
+                               command=command_line(args))
         render.write(result, out)
         doc = result.to_dict()
         for car, block in doc["cars"].items():

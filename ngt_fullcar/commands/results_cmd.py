@@ -43,6 +43,6 @@ def main(args) -> int:
     out = args.out or ("out/results-quick" if args.quick else "results")
     only = [s.strip() for s in args.only.split(",") if s.strip()] if args.only else None
     files = regenerate(out, Runner(args.cache, args.jobs, args.scheduler), args.quick, only,
-                       command_line())
+                       command_line(args))
     print(f"wrote {len(files)} files under {out} (see {out}/MANIFEST.md)")
     return 0

@@ -54,7 +54,7 @@ def main(args) -> int:
     (out / "summary.json").unlink(missing_ok=True)
     res = run(spec, progress=True, symbolic=not args.python_callbacks)
     if not args.no_plots:
-        run_figures(res, out, command_line())
+        run_figures(res, out, command_line(args))
     res.save(out)
     s = res.summary
     print(f"{label(s)}: rms acc z centre {s['rms_acc_z_m_s2']['centre']:.4f} m/s^2 "

@@ -83,7 +83,7 @@ def main(args) -> int:
                              "Kalker's linear creep)")
     cfg = stability.StabilityConfig(vehicle=args.vehicle, conicities=tuple(args.conicity),
                                     overrides=toml, v_max_kmh=args.v_max_kmh,
-                                    time_domain=args.time_domain, command=command_line())
+                                    time_domain=args.time_domain, command=command_line(args))
     cfg.validate()
     out = check_writable(args.out, "--out")
     res = stability.compute(cfg)
@@ -109,7 +109,7 @@ def _nonlinear(args, toml) -> int:
     cfg = nonlinear_stability.NonlinearConfig(
         vehicle=args.vehicle, profile=args.profile, creep=args.creep or "polach",
         friction=args.friction, conicity=args.conicity[0], v_start_kmh=args.v_max_kmh,
-        overrides=toml, command=command_line())
+        overrides=toml, command=command_line(args))
     cfg.validate()
     out = check_writable(args.out, "--out")
     res = nonlinear_stability.compute(cfg)

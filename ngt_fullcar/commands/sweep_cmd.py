@@ -59,7 +59,7 @@ def main(args) -> int:
     specs = study.specs(spec, name, values)          # every value checked before any run
     for s in specs:
         check_resources(s)
-    result = study.compute(spec, name, values, runner, command_line())
+    result = study.compute(spec, name, values, runner, command_line(args))
     render.write(result, out)
     for r in result["rows"]:
         print(f"{name} = {r[name]:.6g}: rms {r['rms_acc_z_m_s2']:.4f} m/s^2, Wz {r['wz']:.3f}, "

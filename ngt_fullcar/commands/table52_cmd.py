@@ -87,7 +87,7 @@ def config_from_args(args) -> study.Table52Config:
                                                        if m.strip())
     fmu = checked_fmu(args.fmu, args.skip_fmu_check) if "fmu" in modes else None
     cfg = study.Table52Config(params=spec.params, fda_overrides=toml.get("fda"), seeds=args.seeds,
-                              modes=modes, mc_modes=mc, fmu=fmu, command=command_line())
+                              modes=modes, mc_modes=mc, fmu=fmu, command=command_line(args))
     check_resources(RunSpec(cfg.params.replace(fda=None)))
     return cfg
 

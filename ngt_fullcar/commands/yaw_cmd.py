@@ -50,7 +50,7 @@ def register(sub) -> None:
 
 def main(args) -> int:
     out = Path(args.out or ("out/yaw-study-quick" if args.quick else "out/yaw-study"))
-    cmd = command_line()
+    cmd = command_line(args)
     if args.quick:
         cfg = Y.quick_config(cmd)
     else:

@@ -55,7 +55,7 @@ def register(sub) -> None:
 
 def main(args) -> int:
     out = Path(args.out or ("out/yaw-optimize-quick" if args.quick else "out/yaw-optimize"))
-    cmd = command_line()
+    cmd = command_line(args)
     if args.config:
         cfg = Y.config_from_toml(args.config, command=cmd)
         if args.quick:

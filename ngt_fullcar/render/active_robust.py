@@ -204,7 +204,8 @@ def _mixed_plot(result, path: Path, command: str) -> Path:
     fig, axes = plots.figure(2, 1, figsize=(10, 6), sharex=True)
     sch = m["scheduled"]
     if "alpha" in sch:
-        axes[0].plot(sch["alpha_t_s"], sch["alpha"], lw=0.8, label="scheduled FDA, front left")
+        for j, (a, name) in enumerate(zip(sch["alpha"], sch["alpha_points"])):
+            axes[0].plot(sch["alpha_t_s"], a, lw=1.6 - 0.3 * j, label=f"FDA {name}")
     axes[0].set_ylabel("alpha [-]")
     for lab, key in (("conventional", "baseline"), ("robust passive", "reference"),
                      ("scheduled", "scheduled")):
@@ -237,13 +238,17 @@ def _intro(result) -> str:
 def _cost(result) -> list[str]:
     c = result["cost"]
     sc = c.get("scaling") or {}
-    lines = [f"Search {c['search_wall_s']:.0f} s, verification {c['verify_wall_s']:.0f} s, in all "
-             f"{c['total_wall_s']:.0f} s of wall time with {c['jobs']} worker(s)"
-             + (f" on {c['scheduler']}" if c.get("scheduler") else "") + " (cached runs count "
-             f"as read, not computed); {result['search']['runs']} search runs."]
+    lines = [f"Compute time of the runs (the sum of each run's own wall time, on one core): "
+             f"search {c['search_run_s'] / 60:.0f} min for {c['search_runs']} runs, "
+             f"verification with the oracle's reruns {c['verify_run_s'] / 60:.0f} min for "
+             f"{c['verify_runs']} runs (runs read back from the cache count what they cost "
+             "when computed).",
+             f"This invocation: {c['total_wall_s'] / 60:.1f} min of wall time with {c['jobs']} "
+             "worker(s)" + (f" on {c['scheduler']}" if c.get("scheduler") else "") + "."]
     if sc.get("wall_s"):
-        lines.append(f"Scaling, one batch of {sc['runs']} runs of {sc['duration_s']:g} s: "
-                     + ", ".join(f"{j} worker(s) {w:.1f} s" for j, w in sc["wall_s"].items())
+        lines.append(f"Scaling, one batch of {sc['runs']} runs of {sc['duration_s']:g} s (a "
+                     "fresh cache each): " + ", ".join(f"{j} worker(s) {w:.1f} s"
+                                                    for j, w in sc["wall_s"].items())
                      + (f", speed-up {sc['speedup_2_over_1']:.2f}" if "speedup_2_over_1" in sc
                         else "") + ".")
     return lines

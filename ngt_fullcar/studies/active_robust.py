@@ -45,10 +45,10 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 from .. import comfort
-from ..constants import KMH
+from ..constants import KMH, SECONDARY_POINTS
 from ..errors import ParameterError
 from ..fda import SCHEDULE_BOUNDS, FDAParams
-from ..io import read_json
+from ..io import atomic_write_json, read_json
 from ..parameters import ModelParams
 from ..runner import Runner
 from ..simulate import software_versions
@@ -127,7 +127,7 @@ class ActiveRobustConfig:
     search_duration_s: float = 40.0
     verify_seeds: int = 10
     verify_duration_s: float = 100.0
-    n_verify: int = 2
+    n_verify: int = 3
     oracle_alphas: tuple = ORACLE_ALPHAS
     mixed_speed_kmh: float = 400.0
     mixed_duration_s: float = 100.0
@@ -299,7 +299,10 @@ class Evaluator:
 
     def __init__(self, cfg: ActiveRobustConfig, runner: Runner, seeds, duration: float):
         self.cfg, self.runner, self.seeds, self.duration = cfg, runner, list(seeds), float(duration)
-        self.n_runs, self.wall_s = 0, 0.0
+        #: runs asked for, wall time of this process, and the runs' own compute time (the
+        #: sum of their summaries' wall_time_s: what they cost when computed, also when
+        #: they are read back from the cache)
+        self.n_runs, self.wall_s, self.run_s = 0, 0.0, 0.0
 
     def reductions(self, fdas: list[FDAParams], progress: str | None = None) -> list[dict]:
         """Per design: scenario -> list of reductions [%] over the seeds, and the largest
@@ -324,6 +327,7 @@ class Evaluator:
         runs = self.runner.run(specs)
         self.wall_s += time.perf_counter() - t0
         self.n_runs += len(specs)
+        self.run_s += sum(float(r.summary.get("wall_time_s") or 0.0) for r in runs)
         base = {(n, sd): r.summary[O.TD_METRIC]["centre"]
                 for (i, n, sd), r in zip(where, runs) if i is None}
         out = [{"reductions": {s.name: [] for s in cfg.scenarios}, "max_stroke_m": 0.0,
@@ -369,6 +373,8 @@ class ScheduledProblem(Problem):
     def __init__(self, cfg: ActiveRobustConfig, ev: Evaluator, ref_red: dict):
         self.cfg, self.ev, self.ref_red, self.names = cfg, ev, ref_red, cfg.names
         self.history: list[dict] = []
+        #: called after each batch (the study keeps the history beside the checkpoint)
+        self.record = None
         xl = np.array([cfg.bounds[n][0] for n in self.names], float)
         xu = np.array([cfg.bounds[n][1] for n in self.names], float)
         super().__init__(n_var=len(self.names), n_obj=2, n_ieq_constr=1, xl=xl, xu=xu)
@@ -385,6 +391,8 @@ class ScheduledProblem(Problem):
                                  "margins": per, "max_stroke_m": r["max_stroke_m"],
                                  "alpha_mean": r["alpha_mean"]})
         out["F"], out["G"] = np.array(F), np.array(G)
+        if self.record is not None:
+            self.record()
 
 
 def initial_population(cfg: ActiveRobustConfig, n_random_seed: int) -> np.ndarray:
@@ -468,9 +476,17 @@ def _fda_entry(f: FDAParams) -> dict:
     return {k: getattr(f, k) for k in keys} | {"n_per_point": 1}
 
 
+#: a near-safe design loses at most this much in its worst scenario in the search
+#: [points]; [A] 1 point, a few times the paired seed scatter of the references (the
+#: verification's paired intervals are 0.01-0.04 points wide, docs/active_robust.md)
+NEAR_SAFE_PTS = 1.0
+
+
 def choose(history: list[dict], front_idx: list[int], n: int) -> list[int]:
-    """Designs to verify: of the front, those without a loss (worst margin >= 0) by their
-    target margin, else the front by its worst margin; at most ``n``.
+    """Designs to verify, at most ``n``: the safe design (worst margin >= 0) with the
+    largest target margin, the near-safe one (worst margin >= -``NEAR_SAFE_PTS``) with the
+    largest target margin, then the rest of the front by worst margin; designs whose two
+    margins are both within 0.1 points of a chosen one are left out as duplicates.
 
     Parameters
     ----------
@@ -480,10 +496,23 @@ def choose(history: list[dict], front_idx: list[int], n: int) -> list[int]:
         Indices of the final front in ``history``.
     n : int
     """
-    safe = sorted((i for i in front_idx if history[i]["worst_margin"] >= 0),
-                  key=lambda i: -history[i]["target_margin"])
-    rest = sorted((i for i in front_idx if i not in safe), key=lambda i: -history[i]["worst_margin"])
-    return (safe + rest)[:n]
+    chosen: list[int] = []
+
+    def dup(i):
+        return any(abs(history[i]["worst_margin"] - history[c]["worst_margin"]) < 0.1
+                   and abs(history[i]["target_margin"] - history[c]["target_margin"]) < 0.1
+                   for c in chosen)
+
+    for floor in (0.0, -NEAR_SAFE_PTS):
+        pool = [i for i in front_idx if history[i]["worst_margin"] >= floor and not dup(i)]
+        if pool and len(chosen) < n:
+            chosen.append(max(pool, key=lambda i: history[i]["target_margin"]))
+    for i in sorted(front_idx, key=lambda i: -history[i]["worst_margin"]):
+        if len(chosen) >= n:
+            break
+        if i not in chosen and not dup(i):
+            chosen.append(i)
+    return chosen
 
 
 def scaling(cfg: ActiveRobustConfig, jobs=(1, 2), n_designs: int = 4,
@@ -546,20 +575,46 @@ def compute(cfg: ActiveRobustConfig, runner: Runner, checkpoint: Path | None = N
     ev = Evaluator(cfg, runner, cfg.search_seeds, cfg.search_duration_s)
     ref_s, high_s = ev.reductions([ref_fda, high_fda])
     problem = ScheduledProblem(cfg, ev, ref_s["reductions"])
+    stamp = fingerprint(cfg)
+    # the designs evaluated so far and what their runs cost, kept beside the checkpoint:
+    # a resumed search knows its whole history and cost, not only this invocation's
+    base = {"n_runs": ev.n_runs, "run_s": ev.run_s, "wall_s": ev.wall_s}
+    hist_path = None if checkpoint is None else Path(checkpoint).with_name("history.json")
+    if hist_path is not None and hist_path.exists():
+        try:
+            saved = read_json(hist_path, ParameterError, "")
+        except ParameterError:
+            saved = None
+        if isinstance(saved, dict) and saved.get("stamp") == stamp:
+            problem.history[:] = saved["history"]
+            for k in base:
+                setattr(ev, k, getattr(ev, k) + saved[k])
+
+    def record():
+        atomic_write_json(hist_path, {"stamp": stamp, "history": problem.history,
+                                      **{k: getattr(ev, k) - base[k] for k in base}})
+
+    problem.record = record if hist_path is not None else None
     found = O.search(cfg, None, 1, None, checkpoint, progress,
-                     make_problem=lambda c, b, r: problem, stamp=fingerprint(cfg),
+                     make_problem=lambda c, b, r: problem, stamp=stamp,
                      sampling=initial_population(cfg, cfg.seed))
-    search_wall = ev.wall_s
+    search_wall, search_run_s, search_runs = ev.wall_s, ev.run_s, ev.n_runs
     # the final front in the history (a resumed search evaluates only what was left:
     # its designs' numbers come from the cached runs)
     X = found["X"]
     hist = problem.history
-    key = {tuple(np.round(list(h["x"].values()), 12)): i for i, h in enumerate(hist)}
-    missing = [xv for xv in X if tuple(np.round(xv, 12)) not in key]
-    if len(missing):
+
+    def where(xv):
+        # pymoo hands the front back as it evaluated it; match to 1e-9 relative
+        for i, h in enumerate(hist):
+            if np.allclose(list(h["x"].values()), xv, rtol=1e-9, atol=0):
+                return i
+        return None
+
+    missing = [xv for xv in X if where(xv) is None]
+    if missing:
         problem.evaluate(np.array(missing))
-        key = {tuple(np.round(list(h["x"].values()), 12)): i for i, h in enumerate(hist)}
-    front = [key[tuple(np.round(xv, 12))] for xv in X]
+    front = [where(xv) for xv in X]
     chosen = choose(hist, front, cfg.n_verify)
 
     # verification: 10 seeds, the long runs, the references on the same seeds
@@ -626,6 +681,8 @@ def compute(cfg: ActiveRobustConfig, runner: Runner, checkpoint: Path | None = N
                        "runs": ev.n_runs, "wall_s": search_wall,
                        "feasible": found["feasible"]},
             "cost": {"search_wall_s": search_wall, "verify_wall_s": verify_wall,
+                     "search_run_s": search_run_s, "verify_run_s": vev.run_s,
+                     "search_runs": search_runs, "verify_runs": vev.n_runs,
                      "total_wall_s": time.perf_counter() - t_start, "jobs": runner.jobs,
                      "scheduler": str(runner.scheduler) if runner.scheduler else None,
                      "scaling": scale},
@@ -688,8 +745,11 @@ def mixed_track(cfg: ActiveRobustConfig, runner: Runner, best: dict | None) -> d
         out[lab] = {"wz_t_s": [b[0] for b in blocks], "wz": [b[1] for b in blocks]}
         if "fda_alpha" in s:
             step = max(1, int(round(0.1 * fs)))
+            al = np.asarray(s["fda_alpha"])[::step]
             out[lab]["alpha_t_s"] = [float(x) for x in t[::step]]
-            out[lab]["alpha"] = [float(x) for x in np.asarray(s["fda_alpha"])[::step, 0]]
+            # one list per FDA, in the order of constants.SECONDARY_POINTS
+            out[lab]["alpha"] = [[float(x) for x in al[:, j]] for j in range(al.shape[1])]
+            out[lab]["alpha_points"] = list(SECONDARY_POINTS[:al.shape[1]])
     return out
 
 
