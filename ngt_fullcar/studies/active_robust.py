@@ -299,10 +299,11 @@ class Evaluator:
 
     def __init__(self, cfg: ActiveRobustConfig, runner: Runner, seeds, duration: float):
         self.cfg, self.runner, self.seeds, self.duration = cfg, runner, list(seeds), float(duration)
-        #: runs asked for, wall time of this process, and the runs' own compute time (the
+        #: distinct runs, wall time of this process, and the runs' own compute time (the
         #: sum of their summaries' wall_time_s: what they cost when computed, also when
-        #: they are read back from the cache)
+        #: they are read back from the cache; the shared conventional car counts once)
         self.n_runs, self.wall_s, self.run_s = 0, 0.0, 0.0
+        self._counted: set[str] = set()     # each distinct run counts once
 
     def reductions(self, fdas: list[FDAParams], progress: str | None = None) -> list[dict]:
         """Per design: scenario -> list of reductions [%] over the seeds, and the largest
@@ -326,8 +327,12 @@ class Evaluator:
         t0 = time.perf_counter()
         runs = self.runner.run(specs)
         self.wall_s += time.perf_counter() - t0
-        self.n_runs += len(specs)
-        self.run_s += sum(float(r.summary.get("wall_time_s") or 0.0) for r in runs)
+        for sp, r in zip(specs, runs):
+            k = sp.key()
+            if k not in self._counted:
+                self._counted.add(k)
+                self.n_runs += 1
+                self.run_s += float(r.summary.get("wall_time_s") or 0.0)
         base = {(n, sd): r.summary[O.TD_METRIC]["centre"]
                 for (i, n, sd), r in zip(where, runs) if i is None}
         out = [{"reductions": {s.name: [] for s in cfg.scenarios}, "max_stroke_m": 0.0,
@@ -589,10 +594,12 @@ def compute(cfg: ActiveRobustConfig, runner: Runner, checkpoint: Path | None = N
             problem.history[:] = saved["history"]
             for k in base:
                 setattr(ev, k, getattr(ev, k) + saved[k])
+            ev._counted |= set(saved.get("counted", []))
 
     def record():
         atomic_write_json(hist_path, {"stamp": stamp, "history": problem.history,
-                                      **{k: getattr(ev, k) - base[k] for k in base}})
+                                      **{k: getattr(ev, k) - base[k] for k in base},
+                                      "counted": sorted(ev._counted)})
 
     problem.record = record if hist_path is not None else None
     found = O.search(cfg, None, 1, None, checkpoint, progress,
