@@ -7,7 +7,9 @@ from pathlib import Path
 import numpy as np
 
 from ..io import atomic_write_json
+from ..studies.active_robust import margins
 from ..studies.base import finite
+from ..studies.optimization import Scenario
 from . import fmt
 from . import markdown as md_
 from . import plots
@@ -157,11 +159,9 @@ def _front_plot(result, path: Path, command: str) -> Path:
             ax.scatter([h["worst_margin"]], [h["target_margin"]], marker="*", s=130, color="C3")
             ax.annotate(d["label"], (h["worst_margin"], h["target_margin"]), fontsize=8,
                         xytext=(4, 4), textcoords="offset points")
-    hi = result["search_reference"]["high_alpha"]["reductions"]
-    ref = result["search_reference"]["reference"]["reductions"]
-    per = {n: float(np.mean(np.asarray(hi[n]) - np.asarray(ref[n]))) for n in hi}
-    tg = result["target_scenarios"]
-    hx, hy = min(per.values()), float(np.mean([per[n] for n in tg]))
+    hx, hy, _ = margins(result["search_reference"]["high_alpha"]["reductions"],
+                        result["search_reference"]["reference"]["reductions"],
+                        [Scenario(**s) for s in result["scenarios"]])
     ax.scatter([0], [0], marker="s", color="k", s=40, label="robust passive (reference)")
     ax.scatter([hx], [hy], marker="D", color="C1", s=40, label="passive at alpha_high")
     ax.axvline(0, color="k", lw=0.8)

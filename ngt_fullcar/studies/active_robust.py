@@ -278,7 +278,7 @@ def passive_fda(ref: dict, alpha: float | None = None) -> FDAParams:
 
 
 def _spec(cfg: ActiveRobustConfig, s, seed: int, duration: float, fda: FDAParams | None) -> RunSpec:
-    p = O._scenario_params(replace(cfg, verify_duration_s=duration), s, seed)
+    p = O.scenario_params(cfg.params, s, seed, duration)
     if fda is None:
         return RunSpec(p, "baseline", "none")
     mode = cfg.active_mode if fda.variant == "active" else "native"
@@ -286,7 +286,8 @@ def _spec(cfg: ActiveRobustConfig, s, seed: int, duration: float, fda: FDAParams
 
 
 class Evaluator:
-    """Runs designs over the scenarios and seeds, and their margins over the reference.
+    """Runs designs over the scenarios and seeds, with the conventional car, and counts
+    what the runs cost.
 
     Parameters
     ----------
@@ -305,15 +306,13 @@ class Evaluator:
         self.n_runs, self.wall_s, self.run_s = 0, 0.0, 0.0
         self._counted: set[str] = set()     # each distinct run counts once
 
-    def reductions(self, fdas: list[FDAParams], progress: str | None = None) -> list[dict]:
+    def reductions(self, fdas: list[FDAParams]) -> list[dict]:
         """Per design: scenario -> list of reductions [%] over the seeds, and the largest
         stroke [m]; the conventional car's runs are shared (and cached).
 
         Parameters
         ----------
         fdas : list of FDAParams
-        progress : str, optional
-            Unused; the runner shows its own bar.
         """
         cfg = self.cfg
         specs, where = [], []
@@ -633,21 +632,22 @@ def compute(cfg: ActiveRobustConfig, runner: Runner, checkpoint: Path | None = N
     designs = []
     labels = ["reference (robust passive)", f"passive at alpha {cfg.high_alpha:.4g}"] + \
         [f"scheduled{k}" for k in range(len(chosen))]
-    for lab, f, r in zip(labels, fdas, vres):
-        td = _summary_td(r["reductions"])
+    searched = [None, None] + [hist[i] for i in chosen]
+    tg = [s.name for s in cfg.scenarios if is_target(s)]
+    for lab, f, r, h in zip(labels, fdas, vres, searched):
         paired = _paired(r["reductions"], ref_v)
-        tg = [s.name for s in cfg.scenarios if is_target(s)]
+        never_worse = all(p["margin_mean_pts"] + (p["margin_ci95_pts"] or 0) >= 0
+                          for p in paired.values())
         designs.append({
-            "label": lab, "fda": _fda_entry(f), "time_domain": td, "margin_over_reference": paired,
+            "label": lab, "fda": _fda_entry(f), "time_domain": _summary_td(r["reductions"]),
+            "margin_over_reference": paired,
             "max_stroke_m": r["max_stroke_m"], "alpha_mean": r["alpha_mean"],
             "actuator_power_mean_positive_W": r["power_W"] if f.variant == "active" else 0.0,
-            "never_worse_ci": all(p["margin_mean_pts"] + (p["margin_ci95_pts"] or 0) >= 0
-                                  for p in paired.values()),
+            "never_worse_ci": never_worse,
             "target_margin_pts": float(np.mean([paired[n]["margin_mean_pts"] for n in tg])),
-            "meets_goal": bool(all(p["margin_mean_pts"] + (p["margin_ci95_pts"] or 0) >= 0
-                                   for p in paired.values())
+            "meets_goal": bool(never_worse
                                and all(paired[n]["margin_mean_pts"] >= 5.0 for n in tg)),
-            "search": hist[chosen[labels.index(lab) - 2]] if lab.startswith("scheduled") else None})
+            "search": h})
     verify_wall = vev.wall_s
 
     # the oracle: the best fixed alpha per scenario at the best verified geometry
@@ -663,6 +663,7 @@ def compute(cfg: ActiveRobustConfig, runner: Runner, checkpoint: Path | None = N
         alphas = sorted(set(pick.values()))
         ores = vev.reductions([grid[i] for i in alphas])
         by_alpha = dict(zip(alphas, ores))
+        best_v = vres[designs.index(best)]["reductions"]
         oracle = {"geometry_of": best["label"], "alphas": list(cfg.oracle_alphas),
                   "grid_search_mean_pct": {s.name: [float(np.mean(g["reductions"][s.name]))
                                                     for g in gres] for s in cfg.scenarios},
@@ -670,8 +671,7 @@ def compute(cfg: ActiveRobustConfig, runner: Runner, checkpoint: Path | None = N
         for s in cfg.scenarios:
             r = by_alpha[pick[s.name]]["reductions"][s.name]
             m, ci, _ = mean_ci95(r)
-            d_m, d_ci, _ = mean_ci95(list(np.asarray(best_reds(vres, designs, best)[s.name])
-                                          - np.asarray(r)))
+            d_m, d_ci, _ = mean_ci95(list(np.asarray(best_v[s.name]) - np.asarray(r)))
             oracle["per_scenario"][s.name] = {
                 "alpha": cfg.oracle_alphas[pick[s.name]], "reduction_mean_pct": m,
                 "reduction_ci95_pct": ci, "controller_minus_oracle_pts": d_m,
@@ -679,7 +679,7 @@ def compute(cfg: ActiveRobustConfig, runner: Runner, checkpoint: Path | None = N
 
     mixed = mixed_track(cfg, runner, designs[2:] and best)
     data = {"scenarios": [s.to_dict() for s in cfg.scenarios],
-            "target_scenarios": [s.name for s in cfg.scenarios if is_target(s)],
+            "target_scenarios": tg,
             "designs": designs, "oracle": oracle, "mixed_track": mixed,
             "front": [hist[i] for i in front],
             "search_reference": {"reference": ref_s, "high_alpha": high_s},
@@ -702,23 +702,10 @@ def compute(cfg: ActiveRobustConfig, runner: Runner, checkpoint: Path | None = N
     return Result("active_robust", data, meta)
 
 
-def best_reds(vres: list[dict], designs: list[dict], best: dict) -> dict:
-    """The verification reductions of the design ``best`` (one of ``designs``).
-
-    Parameters
-    ----------
-    vres : list of dict
-        ``Evaluator.reductions`` of the verified designs, in the order of ``designs``.
-    designs : list of dict
-    best : dict
-    """
-    return vres[designs.index(best)]["reductions"]
-
-
 def mixed_track(cfg: ActiveRobustConfig, runner: Runner, best: dict | None) -> dict | None:
     """The best design on Test Track 3, short waves first, the full band from
-    ``mixed_switch_s``: alpha, the low-frequency share and the running Wz, with the
-    reference on the same track.
+    ``mixed_switch_s``: each FDA's alpha and the running Wz, with the conventional car
+    and the reference on the same track.
 
     Parameters
     ----------

@@ -562,12 +562,29 @@ def spread(F: np.ndarray, n: int) -> list[int]:
 # the study
 # --------------------------------------------------------------------------
 
-def _scenario_params(cfg: OptimizationConfig, s: Scenario, seed: int) -> ModelParams:
+def scenario_params(params: ModelParams, s: Scenario, seed: int, duration: float) -> ModelParams:
+    """The run parameters of scenario ``s`` (band, speed, car body), without an FDA.
+
+    Parameters
+    ----------
+    params : ModelParams
+        Vehicle, track model and solver of every run.
+    s : Scenario
+        The wavelength band, speed and car body.
+    seed : int
+        Irregularity seed.
+    duration : float
+        Simulated time [s].
+    """
     p = ModelParams.from_dict({"track": {"lambda_min": s.lambda_min_m, "lambda_max": s.lambda_max_m},
                                "run": {"seed": seed, "speed": s.speed_kmh / KMH,
-                                       "duration": cfg.verify_duration_s}},
-                              cfg.params.replace(fda=None))
+                                       "duration": duration}},
+                              params.replace(fda=None))
     return p.replace(carbody=carbody_of(s))
+
+
+def _scenario_params(cfg: OptimizationConfig, s: Scenario, seed: int) -> ModelParams:
+    return scenario_params(cfg.params, s, seed, cfg.verify_duration_s)
 
 
 def _fda_entry(fda_like: dict) -> dict:
