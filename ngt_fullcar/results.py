@@ -397,7 +397,7 @@ def regenerate(out: str | Path, runner: Runner, quick: bool = False, only=None,
              "Every file here is written by `ngt-fullcar results` (in this order; each file "
              "names the command inside it: markdown and HTML in their header, JSON in `meta`, "
              "PNG in its `Description` metadata), except `mutation*.md`/`.json` "
-             "(`scenarios/mutation_score.py`).", ""]
+             "(`tools/mutation_score.py`).", ""]
     lines += md_.table(["step", "files", "wall time of its last run [s]", "written by"],
                        [[r["step"], r["files"], "-" if r.get("wall_s") is None else str(r["wall_s"]),
                           f"`{r['command']}`"] for r in steps])

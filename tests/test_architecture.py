@@ -169,3 +169,21 @@ def test_the_architecture_page_lists_the_layers_of_this_test():
     listed = [tuple(x.strip("`") for x in grp.strip().split("/"))
               for grp in m.group(2).replace("\n", " ").split(", ")]
     assert listed == [tuple(layer) for layer in reversed(LAYERS[1:])]
+
+
+def test_scenario_scripts_are_thin_entry_points():
+    # scenarios/ holds the scripts that write results/: each calls the package's command
+    # line from behind a main guard (spawned workers import it) in a few lines; the
+    # developer tools (the mutation run) live in tools/
+    root = PKG.parent
+    scripts = sorted((root / "scenarios").glob("*.py"))
+    assert len(scripts) >= 10
+    for p in scripts:
+        text = p.read_text()
+        assert len(text.splitlines()) <= 30, f"{p.name}: {len(text.splitlines())} lines"
+        tree = ast.parse(text)
+        guards = [n for n in tree.body if isinstance(n, ast.If)
+                  and "__name__" in ast.unparse(n.test) and "__main__" in ast.unparse(n.test)]
+        assert len(guards) == 1, f"{p.name}: no main guard"
+    assert not (root / "scenarios" / "mutation_score.py").exists()
+    assert (root / "tools" / "mutation_score.py").exists()

@@ -61,3 +61,15 @@ def test_quasi_linear_fixed_point_is_the_same_with_both_solvers():
 def test_bad_solver_choice_is_refused(kw, needle):
     with pytest.raises(ValueError, match=needle):
         L.fullcar_quasi_linear(None, preset("case1"), PV, PC, 100.0, 3.0, 150.0, n=50, **kw)
+
+
+def test_update_one_newton_second_per_metre_from_the_first_damping():
+    # a step of exactly dc = 1 N s/m from the first damping is an update, not the first
+    # response again (reference: the direct solve at that damping)
+    sysm = L.full_car(fda=preset("case3"))
+    w = 440 / 3.6 * np.geomspace(2 * math.pi / 150, 2 * math.pi / 3, 40)
+    r = L.LowRankResponse(sysm, w)
+    r(30.0)
+    want = L.frequency_response(sysm.with_c_fda(31.0), w)
+    # 1e-9: as in the test above
+    assert_allclose(r(31.0), want, rtol=0, atol=1e-9 * np.abs(want).max(), err_msg="H at c0 + 1")

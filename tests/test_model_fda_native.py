@@ -6,6 +6,8 @@ ngt_fullcar.fda.reference_response (integrated by scipy), and the matrices and
 quasi-linear harmonic balance of ngt_fullcar.linear (Eq. 2.44/2.48).
 """
 
+import math
+
 import numpy as np
 import exudyn as exu
 import pytest
@@ -318,3 +320,196 @@ def test_harmonic_response_of_the_orifice_fda_quasi_linear(f_hz):
     # and the orifice does change the response (more damping: smaller stroke)
     plain = _harmonic("ngt", f_hz, 4e-3, fda=base)
     assert r["X"] < 0.9 * plain["X"]
+
+
+# --------------------------------------------------------------------------
+# the element's pieces on their own: the Python damper law, the controller's record
+# --------------------------------------------------------------------------
+
+@pytest.mark.parametrize("axis", [2, 0])
+def test_python_damper_law_is_the_quadratic_loss(axis):
+    # docs/study.md section 2: f = C_q v|v| on the relative velocity along the element's
+    # axis (exact sign), or C_q v^2 (2/pi) atan(atf v) (smooth sign); the controlled
+    # cross-section reads C_q from its variable and adds alpha' rho A l v
+    from types import SimpleNamespace
+
+    from ngt_fullcar.model.fda_native import damping_user_function
+    fda = F.preset("case5")
+    vel = [0.0, 0.0, 0.0]
+    vel[axis] = -0.3
+    other = [0.7, 0.2, 0.4]          # velocity along the other axes: not used
+    v = [o if i != axis else vel[i] for i, o in enumerate(other)]
+    mbs = SimpleNamespace(variables={"cq": 2.0 * fda.C_q, "rate": 55.0})
+    for mode, f_want in (("exact", fda.C_q * -0.3 * 0.3),
+                         ("atan", fda.C_q * 0.09 * (2 / math.pi) * math.atan(fda.atf * -0.3))):
+        f = fda.replace(sign_mode=mode)
+        uf = damping_user_function(f, False, None, "x", axis=axis)
+        out = uf(mbs, 0.0, 0, [0, 0, 0], v, 0.0, 0.0, 0.0)
+        want = [0.0, 0.0, 0.0]
+        want[axis] = f_want
+        assert_allclose(out, want, rtol=1e-14, atol=0, err_msg=f"{mode} sign")
+    uf = damping_user_function(fda, False, None, "x", cq_var="cq", rate_var="rate", axis=axis)
+    out = uf(mbs, 0.0, 0, [0, 0, 0], v, 0.0, 0.0, 0.0)
+    assert_allclose(out[axis], 2.0 * fda.C_q * -0.3 * 0.3 + 55.0 * -0.3, rtol=1e-14,
+                    err_msg="controlled: C_q(alpha) v|v| + alpha' rho A l v")
+    assert sum(abs(x) for i, x in enumerate(out) if i != axis) == 0.0
+
+
+def test_is_controlled_only_for_an_active_fda_with_a_moving_controller():
+    from ngt_fullcar.model.fda_native import is_controlled
+    case5 = F.preset("case5")
+    assert not is_controlled(case5)
+    assert not is_controlled(case5.replace(variant="active", controller="passive"))
+    assert is_controlled(case5.replace(variant="active", controller="skyhook"))
+    assert not is_controlled(F.preset("case5").replace(variant="orifice", orifice_d=0.01))
+
+
+def test_controller_series_before_any_step_is_the_design_alpha():
+    # a run stopped before its first step: alpha at its design value, no actuator power
+    from ngt_fullcar.model.fda_native import NativeController
+    c = NativeController.__new__(NativeController)
+    c.fda = F.preset("case5").replace(variant="active", controller="skyhook")
+    c.fdas = [None] * 4
+    c._rec, c._rec_t, c._k = np.zeros((3, 4, 2)), np.zeros(3), 0
+    out = c.series(np.array([0.0, 0.1, 0.2]))
+    assert_allclose(out["fda_alpha"], np.full((3, 4), c.fda.alpha), rtol=0, atol=0, err_msg="alpha")
+    assert_allclose(out["fda_actuator_power"], np.zeros((3, 4)), rtol=0, atol=0, err_msg="power")
+    c._rec[:2, :, 0] = [[20.0] * 4, [30.0] * 4]
+    c._rec[:2, :, 1] = [[-1.0] * 4, [2.0] * 4]
+    c._rec_t[:2] = [0.0, 0.1]
+    c._k = 2
+    got = c.series(np.array([0.0, 0.05, 0.1, 0.3]))
+    # the record at or after each time; beyond the last, the last
+    assert_allclose(got["fda_alpha"], [[20.0] * 4] + [[30.0] * 4] * 3, rtol=0, atol=0,
+                    err_msg="alpha at the step ending at or after each time")
+    assert_allclose(got["fda_actuator_power"], [[-1.0] * 4] + [[2.0] * 4] * 3, rtol=0, atol=0,
+                    err_msg="power at the step ending at or after each time")
+
+
+def test_an_fda_off_the_vertical_needs_the_linear_network():
+    # standalone (a follower node on the car point) the element is vertical only
+    b = Builder(exu.SystemContainer())
+    car, _ = b.vertical_mass(100.0, [0.0, 0.0, 1.0], gravity=False)
+    bogie, _ = b.vertical_mass(50.0, [0.0, 0.0, 0.5], gravity=False)
+    with pytest.raises(ValueError, match=r"^an FDA along x or y needs the linear network \(car_row\)$"):
+        add_native_fda(b, car, [0, 0, 0], [0.0, 0.0, 1.0], bogie, [0, 0, 0], [0.0, 0.0, 0.5],
+                       F.preset("case5"), axis=0)
+
+
+def _skyhook_run(symbolic=True, **solver):
+    from ngt_fullcar.parameters import ModelParams
+    from ngt_fullcar.simulate import run
+    from ngt_fullcar.spec import RunSpec
+    f = F.preset("case5").replace(variant="active", controller="skyhook")
+    p = ModelParams.from_dict({"run": {"duration": 6.0}, "solver": solver}).replace(fda=f)
+    return run(RunSpec(p, "case5", "native", None), keep_series=True, symbolic=symbolic)
+
+
+def test_controlled_fda_stays_on_the_converged_solution():
+    """The controller rewrites M_f(alpha) every step; a modified-Newton Jacobian that kept
+    the M_f of its last update would leave the plunger acceleration off (fda_native.
+    JACOBIAN_ALPHA_CHANGE). Reference: the same run converged (Newton tolerance 1e-8).
+    Measured (case 5, skyhook, 6 s): the stroke rms 0.016 % and the floor rms 0.08 % from
+    it; without the Jacobian refresh 0.59 % and 0.26 %. Bounds: 0.2 % and 0.15 %."""
+    a, ref = _skyhook_run().summary, _skyhook_run(newton_rel_tol=1e-8).summary
+    assert_allclose(a["fda_rms_s_rel_m"], ref["fda_rms_s_rel_m"], rtol=2e-3, err_msg="stroke")
+    for pos in ("front", "centre", "rear"):
+        assert_allclose(a["rms_acc_z_m_s2"][pos], ref["rms_acc_z_m_s2"][pos], rtol=1.5e-3,
+                        err_msg=f"floor {pos}")
+
+
+def test_controlled_fda_python_callbacks_equal_the_symbolic_ones():
+    # the Python dampers read C_q(alpha) and alpha' rho A l from mbs.variables, which the
+    # controller writes for them; the same arithmetic as the symbolic (C++) functions
+    # (measured: equal to the last bit; bound 1e-12 of the signal)
+    a, b = _skyhook_run(), _skyhook_run(symbolic=False)
+    for k in ("fda_s_rel", "fda_alpha", "acc_z_centre"):
+        x, y = a.series[k], b.series[k]
+        assert_allclose(y, x, rtol=0, atol=1e-12 * np.max(np.abs(x)), err_msg=k)
+
+
+def test_controller_record_grows_past_the_steps_announced(monkeypatch):
+    # a controller told of fewer steps than the run takes doubles its record: the same
+    # alpha and power as with the right count
+    from ngt_fullcar.model.fda_native import NativeController
+    a = _skyhook_run()
+    orig = NativeController.__init__
+
+    def short(self, mbs, fdas, fda, step, n_steps, symbolic=True):
+        orig(self, mbs, fdas, fda, step, 3, symbolic)
+    monkeypatch.setattr(NativeController, "__init__", short)
+    b = _skyhook_run()
+    for k in ("fda_alpha", "fda_actuator_power"):
+        assert np.array_equal(a.series[k], b.series[k]), k
+
+
+@pytest.mark.parametrize("sign_mode", ["exact", "atan"])
+@pytest.mark.parametrize("symbolic", [True, False])
+def test_damper_force_in_the_run_is_the_quadratic_loss(sign_mode, symbolic):
+    # the connector's force, at every output step of a run with a moving car-side mass,
+    # is the loss law of docs/study.md section 2 at the connector's own relative velocity:
+    # C_q v|v| (exact sign) or C_q v^2 (2/pi) atan(atf v) (smooth sign), in C++ and Python
+    fda = F.preset("ngt-quarter").replace(sign_mode=sign_mode, atf=200.0)
+    b = Builder()
+    mbs = b.mbs
+    car, nc = b.vertical_mass(50.0, [0, 0, 1.0], gravity=False)
+    bog, nb = b.vertical_mass(10.0, [0, 0, 0.5], gravity=False)
+    nf = add_native_fda(b, car, [0, 0, 0], [0, 0, 1.0], bog, [0, 0, 0], [0, 0, 0.5], fda,
+                        symbolic=symbolic, name="fda")
+    m = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=nc, coordinate=0))
+    mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[b._ground_coord_marker, m],
+                                            offsetUserFunction=lambda mbs_, t, i, lo:
+                                            0.004 * math.sin(2 * math.pi * 2.0 * t)))
+    mbs.SetNodeParameter(nc, "initialVelocities", [0.004 * 2 * math.pi * 2.0])
+    mbs.SetNodeParameter(nf.follower_node, "initialVelocities", [0, 0, 0.004 * 2 * math.pi * 2.0])
+    b.sensor_object("dv", nf.damper, OVT.Velocity)
+    mbs.Assemble()
+    mbs.SolveDynamic(simulation_settings(1e-3, 0.5, 0.8, 1e-12, False, 1e-3))
+    v = b.stored("dv")[:, 3]
+    f = b.stored("fda_damper_force")[:, 3]
+    if sign_mode == "exact":
+        want = fda.C_q * v * np.abs(v)
+    else:
+        want = fda.C_q * v * v * (2 / math.pi) * np.arctan(200.0 * v)
+    assert np.max(np.abs(v)) > 0.01
+    assert_allclose(f, want, rtol=1e-9, atol=1e-9 * np.max(np.abs(want)), err_msg=sign_mode)
+
+
+def test_symbolic_damper_function_is_kept_alive_by_the_builder():
+    # a symbolic user function must outlive the build (Exudyn holds only a pointer):
+    # the builder keeps the one it returns
+    from ngt_fullcar.model.fda_native import damping_user_function
+    b = Builder()
+    n0 = len(b.keep_alive)
+    f = damping_user_function(F.preset("case5"), True, b, "ObjectConnectorCartesianSpringDamper")
+    assert len(b.keep_alive) == n0 + 1 and b.keep_alive[-1] is f
+
+
+def test_every_fda_of_the_3d_car_pulls_along_its_own_axis():
+    # the car in 3-D with yaw FDAs (along x) beside the secondary ones (along z): at any
+    # state each connector's force, evaluated by Exudyn from the symbolic law, is
+    # C_q v|v| of its own relative velocity along its own axis, and nothing across it
+    from ngt_fullcar.fda import PRESETS
+    from ngt_fullcar.model.fullcar import build_full_car
+    from ngt_fullcar.parameters import ModelParams
+    p = ModelParams.from_dict({"lateral": {"model": "3d", "yaw_damper": "fda"}}).replace(
+        fda=PRESETS["case5"])
+    m = build_full_car(p, "native")
+    try:
+        mbs = m.mbs
+        mbs.Assemble()
+        qd = 0.01 * np.random.default_rng(1).normal(size=mbs.systemData.ODE2Size())
+        mbs.systemData.SetODE2Coordinates_t(qd.tolist())
+        axes = []
+        for nf, pt in zip(m.fdas, m.fda_points):
+            ax = pt["axis"]
+            axes.append(ax)
+            f = np.asarray(mbs.GetObjectOutput(nf.damper, OVT.Force))
+            v = np.asarray(mbs.GetObjectOutput(nf.damper, OVT.Velocity))[ax]
+            want = np.zeros(3)
+            want[ax] = pt["fda"].C_q * v * abs(v)
+            assert abs(v) > 1e-4
+            assert_allclose(f, want, rtol=1e-12, atol=1e-12 * abs(want[ax]), err_msg=pt["name"])
+        assert sorted(set(axes)) == [0, 2] and len(axes) == 8
+    finally:
+        m.release()
