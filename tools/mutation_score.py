@@ -629,12 +629,19 @@ def _import_time(mutant: str) -> bool:
 PYTEST = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-p", "no:randomly"]
 
 
+def _meta_codes(work: Path):
+    """Each of mutmut's result files in ``work``: (path, its data, its exit codes by mutant,
+    the dict inside the data: a change to it is written back with the data)."""
+    for meta in sorted((work / "mutants").rglob("*.py.meta")):
+        data = json.loads(meta.read_text())
+        yield meta, data, data.setdefault("exit_code_by_key", {})
+
+
 def _untested(work: Path, pattern: str) -> list[str]:
     """The mutants in ``work`` without a verdict whose names match the glob ``pattern``."""
     import fnmatch
     names = []
-    for meta in sorted((work / "mutants").rglob("*.py.meta")):
-        codes = json.loads(meta.read_text()).get("exit_code_by_key", {})
+    for _, _, codes in _meta_codes(work):
         names += sorted(k for k, v in codes.items() if v is None and fnmatch.fnmatch(k, pattern))
     return names
 
@@ -650,9 +657,7 @@ def _run_mutmut(mutmut: str, work: Path, jobs: int, max_minutes: float | None,
         return True
     # a check that a stopped run interrupted (exit code 2) has no verdict: mutmut keeps
     # every recorded code, so it is cleared here and the mutant tested again
-    for meta in (work / "mutants").rglob("*.py.meta"):
-        data = json.loads(meta.read_text())
-        codes = data.get("exit_code_by_key", {})
+    for meta, data, codes in _meta_codes(work):
         stale = [k for k, v in codes.items() if v == 2]
         if stale:
             for k in stale:
@@ -735,7 +740,7 @@ def _added_tests(work: Path, tests: list[str], repo: Path = REPO) -> dict[str, l
 
 def _recheck_survivors(work: Path, modules: dict[str, str], keys: list[str] | None,
                        tests: list[str], mutmut: str, jobs: int = 1, untested: bool = False
-                       ) -> tuple[int, int, list, list] | str:
+                       ) -> tuple[int, int, list, list, int, int] | str:
     """Test the surviving (and the untested) mutants in ``work`` against the tests added
     since its copy.
 
@@ -746,8 +751,9 @@ def _recheck_survivors(work: Path, modules: dict[str, str], keys: list[str] | No
     the added tests fails on it: so the added tests run against each survivor, as mutmut
     runs tests (``MUTANT_UNDER_TEST``, ``-x``), from a copy of the current tests in
     ``work/recheck``, and a kill is recorded in mutmut's results. An added test that
-    fails without a mutant is left out. Returns (survivors tried, killed, names killed,
-    tests used), or the reason why only a mutmut rerun is sound.
+    fails without a mutant is left out. Returns (mutants tried, killed, names killed,
+    tests used, untested tried, untested killed), or the reason why only a mutmut rerun
+    is sound.
 
     With ``untested`` the mutants that mutmut has not tested yet are tried too: a kill by
     an added test is a kill whatever the earlier tests would do, so it is recorded; one
@@ -778,9 +784,7 @@ def _recheck_survivors(work: Path, modules: dict[str, str], keys: list[str] | No
     if not ids:
         return tried, killed, names, ids, 0, 0
     todo_by_meta = {}
-    for meta in sorted((work / "mutants").rglob("*.py.meta")):
-        data = json.loads(meta.read_text())
-        codes = data.get("exit_code_by_key", {})
+    for meta, _, codes in _meta_codes(work):
         todo = []
         for k, v in sorted(codes.items()):
             # survivors (0) and the mutants no earlier test covered (5, 33: "no tests";
@@ -799,9 +803,8 @@ def _recheck_survivors(work: Path, modules: dict[str, str], keys: list[str] | No
     tried = len(every)
     verdicts = _run_workers(work, ids, [k for k in every if before[k] is not None],
                             [k for k in every if before[k] is None], jobs)
-    for meta, todo in todo_by_meta.items():
-        data = json.loads(meta.read_text())
-        codes = data.get("exit_code_by_key", {})
+    for meta, data, codes in _meta_codes(work):
+        todo = todo_by_meta.get(meta, [])
         hit = [k for k in todo if _killed(verdicts.get(k, 0))]
         for k in hit:
             codes[k] = 1
